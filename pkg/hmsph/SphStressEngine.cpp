@@ -48,33 +48,31 @@ void SphStressEngine::collectPairs()
     const auto& intrs = scene->interactions->linIntrs;
     const long n = particles_.size();
     rowStart_.assign(n + 1, 0);
-    auto inSupport = [&](const Interaction& I) -> const SphGeom* {
-        if (!I.isReal()) return nullptr;
-        if (I.geom->getClassIndex() != geomIndex) {
-            throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I.id1) + "+#" + std::to_string(I.id2)
-                                     + " has a " + I.geom->getClassName()
+    // One pass over the interactions (scattered in memory) copies what the rows need into
+    // a contiguous list; the rows are then filled from that list.
+    pairs_.clear();
+    for (const auto& I : intrs) {
+        if (!I->isReal()) continue;
+        const IGeom& geom = *I->geom;
+        if (geom.getClassIndex() != geomIndex) {
+            throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I->id1) + "+#" + std::to_string(I->id2)
+                                     + " has a " + geom.getClassName()
                                      + " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
         }
-        const auto* g = static_cast<const SphGeom*>(I.geom.get());
-        if (g->severed || g->distance >= g->support) return nullptr;
-        if (particleOf_[I.id1] < 0 || particleOf_[I.id2] < 0) return nullptr;
-        return g;
-    };
-    for (const auto& I : intrs) {
-        if (!inSupport(*I)) continue;
-        ++rowStart_[particleOf_[I->id1] + 1];
-        ++rowStart_[particleOf_[I->id2] + 1];
+        const auto& g = static_cast<const SphGeom&>(geom);
+        if (g.severed || g.distance >= g.support) continue;
+        const int k1 = particleOf_[I->id1], k2 = particleOf_[I->id2];
+        if (k1 < 0 || k2 < 0) continue;
+        pairs_.push_back({k1, k2, g.kernelGradient, static_cast<const SphPhys&>(*I->phys).force});
+        ++rowStart_[k1 + 1];
+        ++rowStart_[k2 + 1];
     }
     for (long k = 0; k < n; ++k) rowStart_[k + 1] += rowStart_[k];
     neighbours_.resize(rowStart_[n]);
-    std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
-    for (const auto& I : intrs) {
-        const SphGeom* g = inSupport(*I);
-        if (!g) continue;
-        const int k1 = particleOf_[I->id1], k2 = particleOf_[I->id2];
-        const Vector3r& f = static_cast<const SphPhys&>(*I->phys).force;
-        neighbours_[fill[k1]++] = {k2, g->kernelGradient, f};
-        neighbours_[fill[k2]++] = {k1, -g->kernelGradient, -f};
+    fill_.assign(rowStart_.begin(), rowStart_.end() - 1);
+    for (const Pair& q : pairs_) {
+        neighbours_[fill_[q.k1]++] = {q.k2, q.gradient, q.force};
+        neighbours_[fill_[q.k2]++] = {q.k1, -q.gradient, -q.force};
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
     // same order whatever the interaction list's order (threads, reloads).

@@ -65,9 +65,14 @@ private:
         Vector3r force;    // force on the row's particle from the neighbour (Law2's pair force, signed)
         bool operator<(const Neighbour& o) const { return k < o.k; }
     };
+    struct Pair {
+        int k1, k2;
+        Vector3r gradient, force;
+    };
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
-    std::vector<long> rowStart_;
+    std::vector<long> rowStart_, fill_;
     std::vector<Neighbour> neighbours_;
+    std::vector<Pair> pairs_;
     void collectPairs();
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
