@@ -47,37 +47,98 @@ void SphStressEngine::collectPairs()
     static const int geomIndex = SphGeom().getClassIndex();
     const auto& intrs = scene->interactions->linIntrs;
     const long n = particles_.size();
-    rowStart_.assign(n + 1, 0);
     // One pass over the interactions (scattered in memory) copies what the rows need into
-    // a contiguous list; the rows are then filled from that list.
-    pairs_.clear();
-    for (const auto& I : intrs) {
-        if (!I->isReal()) continue;
-        const IGeom& geom = *I->geom;
-        if (geom.getClassIndex() != geomIndex) {
-            throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I->id1) + "+#" + std::to_string(I->id2)
-                                     + " has a " + geom.getClassName()
-                                     + " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
+    // contiguous lists, one per contiguous chunk of the interaction list and thread; taken
+    // in chunk order they are the pairs in the list's order, whatever the number of threads.
+    const long nIntrs = intrs.size();
+    const int chunks = std::max(1, std::min<int>(omp_get_max_threads(), int(nIntrs / 10000) + 1));
+    chunks_.resize(chunks);
+    std::vector<long> wrongGeom(chunks, -1);
+#pragma omp parallel for schedule(static, 1) num_threads(chunks)
+    for (int t = 0; t < chunks; ++t) {
+        const long first = nIntrs * t / chunks, last = nIntrs * (t + 1) / chunks;
+        auto& out = chunks_[t];
+        out.clear();
+        for (long i = first; i < last; ++i) {
+            const Interaction& I = *intrs[i];
+            if (!I.isReal()) continue;
+            const IGeom& geom = *I.geom;
+            if (geom.getClassIndex() != geomIndex) {
+                wrongGeom[t] = i;
+                break;
+            }
+            const auto& g = static_cast<const SphGeom&>(geom);
+            if (g.severed || g.distance >= g.support) continue;
+            const int k1 = particleOf_[I.id1], k2 = particleOf_[I.id2];
+            if (k1 < 0 || k2 < 0) continue;
+            out.push_back({k1, k2, g.kernelGradient, static_cast<const SphPhys&>(*I.phys).force});
         }
-        const auto& g = static_cast<const SphGeom&>(geom);
-        if (g.severed || g.distance >= g.support) continue;
-        const int k1 = particleOf_[I->id1], k2 = particleOf_[I->id2];
-        if (k1 < 0 || k2 < 0) continue;
-        pairs_.push_back({k1, k2, g.kernelGradient, static_cast<const SphPhys&>(*I->phys).force});
-        ++rowStart_[k1 + 1];
-        ++rowStart_[k2 + 1];
+    }
+    for (long i : wrongGeom) {
+        if (i < 0) continue;
+        const Interaction& I = *intrs[i];
+        throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I.id1) + "+#" + std::to_string(I.id2) + " has a "
+                                 + I.geom->getClassName() + " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
+    }
+    std::vector<long> offset(chunks + 1, 0); // pair q of chunk t is pair offset[t] + q of the list
+    for (int t = 0; t < chunks; ++t) offset[t + 1] = offset[t] + chunks_[t].size();
+    const long nPairs = offset[chunks];
+
+    // The same pairs in the same order as at the last step (most steps): the slots of
+    // their entries in the sorted rows are known, the rows are filled without sorting.
+    bool same = nPairs == long(lastKeys_.size()) && long(rowStart_.size()) == n + 1;
+    for (int t = 0; same && t < chunks; ++t) {
+        const auto* keys = lastKeys_.data() + offset[t];
+        for (size_t q = 0; same && q < chunks_[t].size(); ++q) same = chunks_[t][q].k1 == keys[q].first && chunks_[t][q].k2 == keys[q].second;
+    }
+    neighbours_.resize(2 * nPairs);
+    if (same) {
+#pragma omp parallel for schedule(static, 1) num_threads(chunks)
+        for (int t = 0; t < chunks; ++t) {
+            const long* slot = slots_.data() + 2 * offset[t];
+            for (size_t q = 0; q < chunks_[t].size(); ++q) {
+                const Pair& p = chunks_[t][q];
+                neighbours_[slot[2 * q]] = {p.k2, p.gradient, p.force};
+                neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient, -p.force};
+            }
+        }
+        return;
+    }
+    rowStart_.assign(n + 1, 0);
+    for (const auto& c : chunks_) {
+        for (const Pair& q : c) {
+            ++rowStart_[q.k1 + 1];
+            ++rowStart_[q.k2 + 1];
+        }
     }
     for (long k = 0; k < n; ++k) rowStart_[k + 1] += rowStart_[k];
-    neighbours_.resize(rowStart_[n]);
-    fill_.assign(rowStart_.begin(), rowStart_.end() - 1);
-    for (const Pair& q : pairs_) {
-        neighbours_[fill_[q.k1]++] = {q.k2, q.gradient, q.force};
-        neighbours_[fill_[q.k2]++] = {q.k1, -q.gradient, -q.force};
+    std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
+    for (const auto& c : chunks_) {
+        for (const Pair& q : c) {
+            neighbours_[fill[q.k1]++] = {q.k2, q.gradient, q.force};
+            neighbours_[fill[q.k2]++] = {q.k1, -q.gradient, -q.force};
+        }
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
     // same order whatever the interaction list's order (threads, reloads).
 #pragma omp parallel for schedule(guided)
     for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowStart_[k + 1]);
+    lastKeys_.resize(nPairs);
+    slots_.resize(2 * nPairs);
+    auto slotOf = [&](int row, int k) {
+        const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowStart_[row + 1];
+        return long(std::lower_bound(first, last, Neighbour {k, Vector3r::Zero(), Vector3r::Zero()}) - neighbours_.begin());
+    };
+#pragma omp parallel for schedule(static, 1) num_threads(chunks)
+    for (int t = 0; t < chunks; ++t) {
+        for (size_t q = 0; q < chunks_[t].size(); ++q) {
+            const Pair& p = chunks_[t][q];
+            const long i = offset[t] + q;
+            lastKeys_[i] = {p.k1, p.k2};
+            slots_[2 * i] = slotOf(p.k1, p.k2);
+            slots_[2 * i + 1] = slotOf(p.k2, p.k1);
+        }
+    }
 }
 
 void SphStressEngine::buildModels()
@@ -137,18 +198,23 @@ void SphStressEngine::action()
 
     // Phase 1: velocity gradients. Reads positions, velocities, masses and densities of
     // neighbours, writes only the particle's own velGrad: no race.
+    kinematics_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long k = 0; k < n; ++k) {
+        const FracturingSphState& s = *particles_[k].state;
+        kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density)};
+    }
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
         FracturingSphState& si = *p.state;
+        const Kinematics& ki = kinematics_[k];
         Matrix3r moment = Matrix3r::Zero(), sum = Matrix3r::Zero();
         for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) {
             const Neighbour& nb = neighbours_[e];
-            const FracturingSphState& sj = *particles_[nb.k].state;
-            const Real rhoJ = sj.rho > 0 ? sj.rho : particles_[nb.k].material->density;
-            const Real Vj = sj.mass / rhoJ;
-            moment += hmsph::gradient_moment_term(Vj, sj.pos - si.pos, nb.gradient);
-            sum += hmsph::velocity_gradient_term(Vj, sj.vel - si.vel, nb.gradient);
+            const Kinematics& kj = kinematics_[nb.k];
+            moment += hmsph::gradient_moment_term(kj.volume, kj.pos - ki.pos, nb.gradient);
+            sum += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel, nb.gradient);
         }
         Vector3r force = Vector3r::Zero();
         for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += neighbours_[e].force;

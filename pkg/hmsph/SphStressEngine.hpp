@@ -70,9 +70,21 @@ private:
         Vector3r gradient, force;
     };
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
-    std::vector<long> rowStart_, fill_;
+    std::vector<long> rowStart_;
     std::vector<Neighbour> neighbours_;
-    std::vector<Pair> pairs_;
+    std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
+    // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
+    // two entries went in the sorted rows: while the list does not change (most steps), the
+    // rows are filled through these slots, without sorting.
+    std::vector<std::pair<int, int>> lastKeys_;
+    std::vector<long> slots_;
+    // Position, velocity and volume of every particle, copied once per step into one
+    // contiguous array: the neighbour sums then read one cache line per neighbour.
+    struct Kinematics {
+        Vector3r pos, vel;
+        Real volume;
+    };
+    std::vector<Kinematics> kinematics_;
     void collectPairs();
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
