@@ -12,7 +12,8 @@ disc-h8, disc-h16 at --spacing (default 2 mm), and the spacing study bar-h16-dx1
 bar-h16-dx1.0, bar-h16-dx0.8 (run only when named). A case whose summary.json exists in
 its folder is not run again (--redo runs it again). Outputs: <out>/<case>/ (the
 scripts' outputs), <out>/results.json (one row per case), <out>/thickness_study.png,
-and a Markdown table on stdout.
+<out>/spacing_study.png when bars of one thickness ran at two spacings or more, and a
+Markdown table on stdout.
 """
 from __future__ import annotations
 
@@ -106,6 +107,51 @@ def plot(rows, path):
     fig.savefig(path, dpi=100)
 
 
+def spacing_series(rows):
+    """The bars of one thickness run at two or more spacings, finest last: the spacing study.
+    Returns (thickness, rows) for the thickness with the most spacings, or (None, [])."""
+    by_h = {}
+    for r in rows:
+        if r["kind"] == "bar":
+            by_h.setdefault(r["thickness_mm"], {})[r["spacing_mm"]] = r
+    best = max(by_h.items(), key=lambda kv: (len(kv[1]), kv[0]), default=(None, {}))
+    if len(best[1]) < 2:
+        return None, []
+    return best[0], [best[1][dx] for dx in sorted(best[1], reverse=True)]
+
+
+def plot_spacing(rows, path):
+    """Crack count and spacing of the bars of one thickness against the particle spacing.
+    False (and no file) when the rows hold no spacing study."""
+    h, rs = spacing_series(rows)
+    if not rs:
+        return False
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(10, 4), layout="constrained")
+    a, b = fig.subplots(1, 2)
+    dx = [r["spacing_mm"] for r in rs]
+    a.plot(dx, [r["transverse_cracks"] for r in rs], "o-", label="transverse cracks")
+    a.plot(dx, [r["segments"] for r in rs], "s--", label="crack segments")
+    a.set_xlabel("particle spacing dx [mm]")
+    a.set_ylabel("count")
+    a.set_title("crack count")
+    a.legend(fontsize=8)
+    b.plot(dx, [r["transverse_spacing_mm"] for r in rs], "o-", label="mean transverse spacing")
+    b.plot(dx, [r["area_per_length_mm"] for r in rs], "s--", label="area / crack length")
+    b.set_xlabel("particle spacing dx [mm]")
+    b.set_ylabel("spacing [mm]")
+    b.set_title("crack spacing")
+    b.legend(fontsize=8)
+    for ax in (a, b):
+        ax.invert_xaxis()  # finer to the right
+    fig.suptitle(f"SPH desiccation, bar h = {h:g} mm: crack measures against resolution")
+    FigureCanvasAgg(fig)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    return True
+
+
 def rows_spacing(rows, kind):
     """The spacing of the thickness study (the most common one of the kind)."""
     sp = [r["spacing_mm"] for r in rows if r["kind"] == kind]
@@ -177,6 +223,8 @@ def main(argv=None):
     plot(rows, fig)
     print(table(rows))
     print(f"results: {out / 'results.json'}, figure: {fig}")
+    if plot_spacing(rows, out / "spacing_study.png"):
+        print(f"spacing study figure: {out / 'spacing_study.png'}")
     return 0
 
 

@@ -59,3 +59,19 @@ def test_dry_run_and_existing_results(tmp_path, capsys):
     assert study.main(["--cases", "bar-h8", "bar-h12", "--out", str(tmp_path), "--yade", "false"]) == 0
     assert len(json.loads((tmp_path / "results.json").read_text())) == 2
     assert (tmp_path / "thickness_study.png").is_file()
+
+
+def test_spacing_study_series_and_figure(tmp_path):
+    rows = [study.row(c, "bar", 16.0, dx, fake_summary("bar", 16, n))
+            for c, dx, n in (("bar-h16-dx1.4", 1.4, 9), ("bar-h16", 2.0, 8), ("bar-h16-dx1.0", 1.0, 10))]
+    rows.append(study.row("bar-h8", "bar", 8.0, 2.0, fake_summary("bar", 8, 12)))
+    h, series = study.spacing_series(rows)
+    assert h == 16.0
+    assert [r["spacing_mm"] for r in series] == [2.0, 1.4, 1.0]  # coarse to fine
+    assert [r["transverse_cracks"] for r in series] == [8, 9, 10]
+    png = tmp_path / "spacing.png"
+    assert study.plot_spacing(rows, png)
+    assert mpimg.imread(str(png)).shape[:2] == (400, 1000)
+    # one spacing per thickness: no spacing study, no figure
+    assert study.spacing_series(rows[1:2] + rows[3:]) == (None, [])
+    assert not study.plot_spacing(rows[3:], tmp_path / "none.png") and not (tmp_path / "none.png").exists()
