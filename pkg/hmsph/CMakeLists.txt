@@ -37,6 +37,12 @@ foreach(_entry ${_yade_entries})
     file(CREATE_LINK ${_entry} ${HMSPH_PREFIX_LIBDIR}/${_name} SYMBOLIC)
   endif()
 endforeach()
+# yade-batch, under YADE_PREFIX, runs <prefix>/bin/yade-double: Debian's executable.
+get_filename_component(_yade_real ${YADE_EXECUTABLE} REALPATH)
+file(MAKE_DIRECTORY ${HMSPH_PREFIX}/bin)
+if(NOT EXISTS ${HMSPH_PREFIX}/bin/yade-double)
+  file(CREATE_LINK ${_yade_real} ${HMSPH_PREFIX}/bin/yade-double SYMBOLIC)
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/yade-hmsph.in ${PROJECT_BINARY_DIR}/yade-hmsph @ONLY
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 

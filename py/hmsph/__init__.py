@@ -7,6 +7,15 @@ modules are loaded on first use:
 - ``hmsph.materials`` -- Werribee clay and the disc material, SI units;
 - ``hmsph.analysis``  -- crack maps and CIAS-style crack measures from particle data;
 - ``hmsph.plots``     -- PNG figures of crack maps (matplotlib, Agg canvas).
+
+The modules that build and run scenes (they import yade only when they do, so they
+load anywhere; their scenes need a ``yade`` session with the plugin):
+
+- ``hmsph.scene``   -- SPH particles, materials and the engine list of a scene;
+- ``hmsph.runs``    -- the desiccation runs of scripts/werribee.py and scripts/disc.py;
+- ``hmsph.dem``     -- the bonded-sphere DEM bar of scripts/dem_werribee.py;
+- ``hmsph.compare`` -- DEM against SPH on the same bar (scripts/compare.py), run in
+  their own YADE processes or read from their outputs.
 """
 
 import importlib
