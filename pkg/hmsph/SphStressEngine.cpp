@@ -2,6 +2,8 @@
 
 #include <hmsph/yade/Scene.hpp>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -13,8 +15,13 @@ namespace yade {
 
 void SphStressEngine::postLoad()
 {
-    if (colorBy != "damage" && colorBy != "none")
-        throw std::invalid_argument("SphStressEngine.colorBy must be 'damage' or 'none', got '" + colorBy + "'");
+    static const char* const fields[] = {"damage", "none", "maxPrincipalStress", "meanStress", "crackOpening", "shrinkage"};
+    if (std::find(std::begin(fields), std::end(fields), colorBy) == std::end(fields))
+        throw std::invalid_argument("SphStressEngine.colorBy must be 'damage', 'maxPrincipalStress', 'meanStress', "
+                                    "'crackOpening', 'shrinkage' or 'none', got '" + colorBy + "'");
+    if (!std::isfinite(colorMin) || !std::isfinite(colorMax) || colorMin > colorMax)
+        throw std::invalid_argument("SphStressEngine.colorMin and colorMax must be finite with colorMin <= colorMax, got "
+                                    + std::to_string(colorMin) + " and " + std::to_string(colorMax));
     if (!(std::isfinite(maxSpeed) && maxSpeed >= 0))
         throw std::invalid_argument("SphStressEngine.maxSpeed must be >= 0 and finite, got " + std::to_string(maxSpeed));
 }
@@ -175,6 +182,23 @@ namespace {
         return true;
     }
     bool finite(const Vector3r& v) { return v.allFinite(); }
+    // The value of a colorBy field for a particle.
+    Real fieldValue(const std::string& field, const FracturingSphState& s)
+    {
+        if (field == "maxPrincipalStress") {
+            const Eigen::SelfAdjointEigenSolver<Matrix3r> eig(s.stress, Eigen::EigenvaluesOnly);
+            return eig.eigenvalues().maxCoeff();
+        }
+        if (field == "meanStress") return s.stress.trace() / 3;
+        if (field == "crackOpening") return s.crackOpening();
+        return s.shrinkage; // "shrinkage"
+    }
+    // Blue (lo) to red (hi), as the damage scale.
+    Vector3r rampColor(Real value, Real lo, Real hi)
+    {
+        const Real d = hi > lo ? std::min<Real>(1, std::max<Real>(0, (value - lo) / (hi - lo))) : Real(0.5);
+        return Vector3r(d, 0.25 * (1 - d), 1 - d);
+    }
 
 } // namespace
 
@@ -339,6 +363,7 @@ void SphStressEngine::action()
             if (insertSorted(sa->severed, b)) ++severedNow;
         }
     }
+    if (colorBy != "damage" && colorBy != "none") colourByField(threads);
     nCracked = cracked;
     nActiveCracks = active;
     nFullyFractured = fully;
@@ -358,6 +383,30 @@ void SphStressEngine::action()
         else m << "its speed " << s.vel.norm() << " m/s exceeds maxSpeed " << speedLimit << " m/s";
         m << " (time step " << dt << " s too large? use SphTimeStepper). The simulation was stopped.";
         throw std::runtime_error(m.str());
+    }
+}
+
+void SphStressEngine::colourByField(int threads)
+{
+    const long n = particles_.size();
+    std::vector<Real> value(n, 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long k = 0; k < n; ++k) {
+        if (!particles_[k].state->isBoundary) value[k] = fieldValue(colorBy, *particles_[k].state);
+    }
+    Real lo = colorMin, hi = colorMax;
+    if (!(hi > lo)) { // automatic range: that of the real particles now
+        lo = std::numeric_limits<Real>::max();
+        hi = std::numeric_limits<Real>::lowest();
+        for (long k = 0; k < n; ++k) {
+            if (particles_[k].state->isBoundary || !std::isfinite(value[k])) continue;
+            lo = std::min(lo, value[k]);
+            hi = std::max(hi, value[k]);
+        }
+    }
+    for (long k = 0; k < n; ++k) {
+        const Particle& p = particles_[k];
+        p.shape->color = p.state->isBoundary ? Vector3r(0.6, 0.6, 0.6) : rampColor(value[k], lo, hi);
     }
 }
 

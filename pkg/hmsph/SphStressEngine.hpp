@@ -12,6 +12,7 @@ namespace yade {
 class SphStressEngine : public GlobalEngine {
 public:
     std::string colorBy = "damage"; // how the 3D view colours particles
+    Real colorMin = 0, colorMax = 0; // range of the coloured field; equal: the range of this step
     Real maxSpeed = 0;              // stop above this particle speed [m/s]; 0: 10 x the largest p-wave speed
     // statistics of the last step (read-only)
     long nParticles = 0, nCracked = 0, nActiveCracks = 0, nFullyFractured = 0;
@@ -31,7 +32,13 @@ public:
     template <class V> static void attributes(V& v)
     {
         v(&SphStressEngine::colorBy, "colorBy",
-          "Colour of the particles in the 3D view: 'damage' (blue intact to red, black fully fractured), 'none'.");
+          "Colour of the particles in the 3D view: 'damage' (blue intact to red, black fully fractured); a field, "
+          "blue at colorMin to red at colorMax: 'maxPrincipalStress' [Pa], 'meanStress' [Pa], 'crackOpening' [m], "
+          "'shrinkage' [-]; 'none' (colours left as they are). Virtual particles are grey.");
+        v(&SphStressEngine::colorMin, "colorMin",
+          "Value of the coloured field shown blue. When colorMin == colorMax (the default, 0 and 0) the range is that "
+          "of the real particles at each step.");
+        v(&SphStressEngine::colorMax, "colorMax", "Value of the coloured field shown red (see colorMin).");
         v(&SphStressEngine::maxSpeed, "maxSpeed",
           "Speed above which the run is stopped as unstable [m/s]; 0: 10 x the largest p-wave speed of the materials.");
         using hmsph::reg::NoSave;
@@ -89,6 +96,7 @@ private:
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
     void collectParticles();
+    void colourByField(int threads);
     void buildModels();
 };
 

@@ -111,7 +111,7 @@ def test_vtk_series_opens_with_vtk_and_holds_the_fields(tmp_path):
         assert s[1] == st.stress[0, 1] and s[5] == st.stress[1, 2] and d == st.damage
 
 
-def test_particles_are_coloured_by_damage_in_the_3d_view():
+def test_particles_are_coloured_by_damage_or_a_field_in_the_3d_view():
     mat = hs.material()
     hs.add_sample(smp.werribee_bar(length=0.04, width=0.008, thickness=0.006, spacing=0.002), mat)
     O.engines = hs.engines(damping=0.6, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.04, duration=0.02))
@@ -124,6 +124,25 @@ def test_particles_are_coloured_by_damage_in_the_3d_view():
             assert tuple(b.shape.color) == pytest.approx((0.6, 0.6, 0.6))
         elif not s.crackActive and s.fullFractures == 0:
             assert tuple(b.shape.color) == pytest.approx((0, 0.25, 1))
+    # a field, blue at colorMin to red at colorMax: the red channel is the field scaled
+    engine = stress_engine()
+    engine.colorBy = "meanStress"
+    O.step()
+    real = [b for b in O.bodies if not b.state.isBoundary]
+    mean = [b.state.stress.trace() / 3 for b in real]
+    lo, hi = min(mean), max(mean)
+    assert hi > lo
+    for b, m in zip(real, mean):
+        assert b.shape.color[0] == pytest.approx((m - lo) / (hi - lo), abs=1e-12)
+        assert b.shape.color[2] == pytest.approx(1 - (m - lo) / (hi - lo), abs=1e-12)
+    engine.colorBy, engine.colorMin, engine.colorMax = "maxPrincipalStress", 0.0, 2 * hi
+    O.step()
+    for b in real:
+        s1 = max(np.linalg.eigvalsh(np.array([[b.state.stress[i, j] for j in range(3)] for i in range(3)])))
+        assert b.shape.color[0] == pytest.approx(min(1, max(0, s1 / (2 * hi))), abs=1e-9)
+    with pytest.raises(Exception, match="colorMin"):
+        engine.colorMin = 3 * hi  # above colorMax
+    assert engine.colorMin == 0.0  # refused, kept
     stress_engine().colorBy = "none"
     for b in O.bodies:
         b.shape.color = (1, 1, 1)
