@@ -144,6 +144,7 @@ def plot_spacing(rows, path):
     b.set_title("crack spacing")
     b.legend(fontsize=8)
     for ax in (a, b):
+        ax.set_ylim(bottom=0)
         ax.invert_xaxis()  # finer to the right
     fig.suptitle(f"SPH desiccation, bar h = {h:g} mm: crack measures against resolution")
     FigureCanvasAgg(fig)
