@@ -76,7 +76,6 @@ def row(case, kind, h, dx, summ):
 
 
 def plot(rows, path):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     fig = Figure(figsize=(10, 4), layout="constrained")
     a, b = fig.subplots(1, 2)
@@ -93,15 +92,18 @@ def plot(rows, path):
             a.plot(h, [r["segments"] for r in rs], marker + "--", label="disc: crack segments")
             a.plot(h, [r["clods"] for r in rs], marker + ":", label="disc: clods")
         b.plot(h, [r["area_per_length_mm"] for r in rs], marker + "--", label=f"{kind}: area / crack length")
-    a.set_xlabel("thickness [mm]")
-    a.set_ylabel("count")
-    a.set_title("crack count")
-    a.legend(fontsize=8)
-    b.set_xlabel("thickness [mm]")
-    b.set_ylabel("spacing [mm]")
-    b.set_title("crack spacing")
-    b.legend(fontsize=8)
-    fig.suptitle("SPH desiccation: crack count and spacing against thickness")
+    save_count_and_spacing(fig, a, b, "thickness [mm]", "SPH desiccation: crack count and spacing against thickness", path)
+
+
+def save_count_and_spacing(fig, count, spacing, xlabel, title, path):
+    """Labels the two panels (crack count, crack spacing) and writes the figure."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    for ax, ylabel, name in ((count, "count", "crack count"), (spacing, "spacing [mm]", "crack spacing")):
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.set_title(name)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
     FigureCanvasAgg(fig)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)
@@ -126,30 +128,19 @@ def plot_spacing(rows, path):
     h, rs = spacing_series(rows)
     if not rs:
         return False
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     fig = Figure(figsize=(10, 4), layout="constrained")
     a, b = fig.subplots(1, 2)
     dx = [r["spacing_mm"] for r in rs]
     a.plot(dx, [r["transverse_cracks"] for r in rs], "o-", label="transverse cracks")
     a.plot(dx, [r["segments"] for r in rs], "s--", label="crack segments")
-    a.set_xlabel("particle spacing dx [mm]")
-    a.set_ylabel("count")
-    a.set_title("crack count")
-    a.legend(fontsize=8)
     b.plot(dx, [r["transverse_spacing_mm"] for r in rs], "o-", label="mean transverse spacing")
     b.plot(dx, [r["area_per_length_mm"] for r in rs], "s--", label="area / crack length")
-    b.set_xlabel("particle spacing dx [mm]")
-    b.set_ylabel("spacing [mm]")
-    b.set_title("crack spacing")
-    b.legend(fontsize=8)
     for ax in (a, b):
         ax.set_ylim(bottom=0)
         ax.invert_xaxis()  # finer to the right
-    fig.suptitle(f"SPH desiccation, bar h = {h:g} mm: crack measures against resolution")
-    FigureCanvasAgg(fig)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
+    save_count_and_spacing(fig, a, b, "particle spacing dx [mm]",
+                           f"SPH desiccation, bar h = {h:g} mm: crack measures against resolution", path)
     return True
 
 
