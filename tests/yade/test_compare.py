@@ -6,11 +6,11 @@ import math
 import os
 import stat
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from yade_command import yade_command
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "compare.py"
@@ -29,15 +29,6 @@ ROW_KEYS = ["status", "particles", "fixed_particles", "interactions", "time_step
             "n_segments", "n_junctions", "n_clods", "crack_depth_mean_mm", "crack_depth_max_mm"]
 
 
-def _yade_command():
-    """The build tree's yade-hmsph wrapper (next to the prefix), else Debian's yade with
-    this environment (YADE_PREFIX and PYTHONPATH set by ctest)."""
-    wrapper = Path(os.environ["YADE_PREFIX"]).parent / "yade-hmsph"
-    if wrapper.is_file():
-        return [str(wrapper)]
-    return [sys.executable, "/usr/bin/yade"]
-
-
 def _env():
     env = dict(os.environ)
     env.pop("YADE_BATCH", None)
@@ -45,7 +36,7 @@ def _env():
 
 
 def _run(args, cwd, timeout=240):
-    cmd = _yade_command() + ["-n", "-x", str(SCRIPT)] + args
+    cmd = yade_command() + ["-n", "-x", str(SCRIPT)] + args
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=cwd, env=_env())
 
 
@@ -155,7 +146,7 @@ def test_from_outputs_reads_the_same(both, tmp_path):
 def test_a_failed_model_is_reported_and_the_other_shown(tmp_path):
     # A yade command whose DEM run fails at run time (exit status 3); SPH runs.
     fake = tmp_path / "fake-yade"
-    real = " ".join(f"'{c}'" for c in _yade_command())
+    real = " ".join(f"'{c}'" for c in yade_command())
     fake.write_text("#!/bin/sh\n"
                     "case \"$*\" in *dem_werribee.py*) echo 'dem_werribee.py: error: simulated failure' >&2; exit 3;; esac\n"
                     f"exec {real} \"$@\"\n")

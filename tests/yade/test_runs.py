@@ -2,14 +2,13 @@
 line: valid VTK files, PNGs, summary.json in the schema shared with the DEM script,
 and clear errors on bad input."""
 import json
-import os
 import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
+from yade_command import yade_command
 from yade import O
 
 import hmsph.runs as runs
@@ -158,18 +157,9 @@ def test_command_line_units_and_defaults():
     assert runs.prepare("disc", runs.parse_options("disc", [])).opts["out"] == str(Path("out") / "disc-h8-dx2")
 
 
-def _yade_command():
-    """The build tree's yade-hmsph wrapper (next to the prefix), else Debian's yade with
-    this environment (YADE_PREFIX and PYTHONPATH set by ctest)."""
-    wrapper = Path(os.environ["YADE_PREFIX"]).parent / "yade-hmsph"
-    if wrapper.is_file():
-        return [str(wrapper)]
-    return [sys.executable, "/usr/bin/yade"]
-
-
 def test_script_end_to_end(tmp_path):
     out = tmp_path / "script"
-    cmd = _yade_command() + ["-n", "-x", str(ROOT / "scripts" / "werribee.py"),
+    cmd = yade_command() + ["-n", "-x", str(ROOT / "scripts" / "werribee.py"),
                              "--length", "24", "--width", "8", "--thickness", "6",
                              "--duration", "0.01", "--vtk-every", "50", "--out", str(out)]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
@@ -189,7 +179,7 @@ def test_script_end_to_end(tmp_path):
     (["--gwc", "150"], "gwc"),
 ])
 def test_script_bad_input_one_line(tmp_path, args, word):
-    cmd = _yade_command() + ["-n", "-x", str(ROOT / "scripts" / "werribee.py")] + args \
+    cmd = yade_command() + ["-n", "-x", str(ROOT / "scripts" / "werribee.py")] + args \
         + ["--out", str(tmp_path / "x")]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert p.returncode == 2
