@@ -49,7 +49,7 @@ void SphStressEngine::collectParticles()
     }
 }
 
-void SphStressEngine::collectPairs()
+void SphStressEngine::collectPairs(int threads)
 {
     static const int geomIndex = SphGeom().getClassIndex();
     const auto& intrs = scene->interactions->linIntrs;
@@ -58,7 +58,7 @@ void SphStressEngine::collectPairs()
     // contiguous lists, one per contiguous chunk of the interaction list and thread; taken
     // in chunk order they are the pairs in the list's order, whatever the number of threads.
     const long nIntrs = intrs.size();
-    const int chunks = std::max(1, std::min<int>(omp_get_max_threads(), int(nIntrs / 10000) + 1));
+    const int chunks = std::max(1, std::min<int>(threads, int(nIntrs / 10000) + 1));
     chunks_.resize(chunks);
     std::vector<long> wrongGeom(chunks, -1);
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
@@ -128,7 +128,7 @@ void SphStressEngine::collectPairs()
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
     // same order whatever the interaction list's order (threads, reloads).
-#pragma omp parallel for schedule(guided)
+#pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowStart_[k + 1]);
     lastKeys_.resize(nPairs);
     slots_.resize(2 * nPairs);
@@ -209,11 +209,11 @@ void SphStressEngine::action()
     buildModels();
     nParticles = particles_.size();
     if (particles_.empty()) return;
-    collectPairs();
+    const int threads = ompThreads > 0 ? std::min(ompThreads, omp_get_max_threads()) : omp_get_max_threads();
+    collectPairs(threads);
     const Real dt = scene->dt;
     const long iter = scene->iter;
     const long n = particles_.size();
-    const int threads = ompThreads > 0 ? std::min(ompThreads, omp_get_max_threads()) : omp_get_max_threads();
 
     Real speedLimit = maxSpeed;
     if (speedLimit <= 0) {

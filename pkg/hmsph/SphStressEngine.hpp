@@ -92,7 +92,7 @@ private:
         Real volume;
     };
     std::vector<Kinematics> kinematics_;
-    void collectPairs();
+    void collectPairs(int threads); // at most `threads` OpenMP threads
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
     void collectParticles();
