@@ -164,13 +164,19 @@ void SphStressEngine::buildModels()
 }
 
 namespace {
+    const Vector3r baseColor(0.6, 0.6, 0.6); // virtual particles, whatever the field
+    // The colour scale of the 3D view: blue at 0, red at 1 (clamped).
+    Vector3r scaleColor(Real fraction)
+    {
+        const Real d = std::min<Real>(1, std::max<Real>(0, fraction));
+        return Vector3r(d, 0.25 * (1 - d), 1 - d);
+    }
     // Blue (intact) to red (damage 1); black once fully fractured; grey for the base.
     Vector3r damageColor(const FracturingSphState& s)
     {
-        if (s.isBoundary) return Vector3r(0.6, 0.6, 0.6);
+        if (s.isBoundary) return baseColor;
         if (s.fullFractures > 0 && !s.crackActive) return Vector3r(0.05, 0.05, 0.05);
-        const Real d = std::min<Real>(1, std::max<Real>(0, s.crackActive ? std::max<Real>(s.damage, 0.05) : 0));
-        return Vector3r(d, 0.25 * (1 - d), 1 - d);
+        return scaleColor(s.crackActive ? std::max<Real>(s.damage, 0.05) : 0);
     }
     bool finite(const Matrix3r& m) { return m.allFinite(); }
     // Inserts id into the sorted list if it is not there yet; true if inserted.
@@ -192,12 +198,6 @@ namespace {
         if (field == "meanStress") return s.stress.trace() / 3;
         if (field == "crackOpening") return s.crackOpening();
         return s.shrinkage; // "shrinkage"
-    }
-    // Blue (lo) to red (hi), as the damage scale.
-    Vector3r rampColor(Real value, Real lo, Real hi)
-    {
-        const Real d = hi > lo ? std::min<Real>(1, std::max<Real>(0, (value - lo) / (hi - lo))) : Real(0.5);
-        return Vector3r(d, 0.25 * (1 - d), 1 - d);
     }
 
 } // namespace
@@ -307,7 +307,7 @@ void SphStressEngine::action()
                 // neighbourhood); pairs strictly on the other side are cut for good.
                 Vector3r meanVel = Vector3r::Zero();
                 const long first = rowStart_[k], last = rowStart_[k + 1];
-                for (long e = first; e < last; ++e) meanVel += particles_[neighbours_[e].k].state->vel;
+                for (long e = first; e < last; ++e) meanVel += kinematics_[neighbours_[e].k].vel;
                 if (last > first) meanVel /= Real(last - first);
                 const int side = hmsph::fracture_side(s.vel - meanVel, r.fracture_normal);
                 s.joinedSide = side;
@@ -406,7 +406,7 @@ void SphStressEngine::colourByField(int threads)
     }
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
-        p.shape->color = p.state->isBoundary ? Vector3r(0.6, 0.6, 0.6) : rampColor(value[k], lo, hi);
+        p.shape->color = p.state->isBoundary ? baseColor : scaleColor(hi > lo ? (value[k] - lo) / (hi - lo) : Real(0.5));
     }
 }
 
