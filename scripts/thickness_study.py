@@ -10,10 +10,12 @@ process, then plots crack count and crack spacing against thickness:
 Cases (--cases; default: the thickness study): bar-h8, bar-h12, bar-h16, disc-h4,
 disc-h8, disc-h16 at --spacing (default 2 mm), and the spacing study bar-h16-dx1.4,
 bar-h16-dx1.0, bar-h16-dx0.8 (run only when named). A case whose summary.json exists in
-its folder is not run again (--redo runs it again). Outputs: <out>/<case>/ (the
-scripts' outputs), <out>/results.json (one row per case), <out>/thickness_study.png,
-<out>/spacing_study.png when bars of one thickness ran at two spacings or more, and a
-Markdown table on stdout.
+its folder is not run again (--redo runs it again). --include adds the rows of earlier
+studies (their results.json) to the table and the figures, so that runs made on other
+days or machines are plotted together; a case run or read now replaces an included row
+of the same name. Outputs: <out>/<case>/ (the scripts' outputs), <out>/results.json (one
+row per case, included ones too), <out>/thickness_study.png, <out>/spacing_study.png when
+bars of one thickness ran at two spacings or more, and a Markdown table on stdout.
 """
 from __future__ import annotations
 
@@ -172,6 +174,32 @@ def table(rows) -> str:
     return "\n".join(lines)
 
 
+def included_rows(paths):
+    """The rows of earlier studies' results.json files, in order; a later file's row replaces an
+    earlier one of the same case. ValueError naming the file when one is not a list of rows."""
+    rows = {}
+    for path in paths:
+        try:
+            data = json.loads(Path(path).read_text())
+        except (OSError, ValueError) as e:
+            raise ValueError(f"--include {path}: cannot read a results.json ({e})") from None
+        if not isinstance(data, list) or not all(isinstance(r, dict) and "case" in r for r in data):
+            raise ValueError(f"--include {path}: not a results.json (a list of rows with a 'case')")
+        for r in data:
+            missing = [k for k in REQUIRED_KEYS if k not in r]
+            if missing:
+                raise ValueError(f"--include {path}: row {r['case']!r} lacks {', '.join(missing)}")
+            rows[r["case"]] = r
+    return list(rows.values())
+
+
+# what table() and the figures read of a row
+REQUIRED_KEYS = ("case", "kind", "thickness_mm", "spacing_mm", "particles", "fixed_particles", "time_steps",
+                 "wall_time_s", "first_crack_shrinkage", "full_fractures", "transverse_cracks",
+                 "transverse_spacing_mm", "segments", "clods", "cif", "crack_length_mm", "area_per_length_mm",
+                 "depth_mean_mm")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="scripts/thickness_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", nargs="+", default=THICKNESS_CASES,
@@ -184,13 +212,16 @@ def main(argv=None):
     p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
     p.add_argument("--dry-run", action="store_true", help="print the commands only")
     p.add_argument("--figure", default=None, help="figure path (default <out>/thickness_study.png)")
+    p.add_argument("--include", nargs="+", default=[], metavar="RESULTS_JSON",
+                   help="results.json of earlier studies whose rows are tabulated and plotted with these cases")
     a, extra = p.parse_known_args(argv)
     out = Path(a.out)
     try:
         cases = [(c,) + parse_case(c, a.spacing) for c in a.cases]
+        earlier = included_rows(a.include)
     except ValueError as e:
         p.error(str(e))
-    rows = []
+    rows, failed = [], []
     for case, kind, h, dx in cases:
         folder = out / case
         cmd = command(a.yade, kind, h, dx, folder, a.threads, extra)
@@ -203,12 +234,17 @@ def main(argv=None):
             res = subprocess.run(cmd)
             if res.returncode != 0:
                 print(f"== {case} failed (exit status {res.returncode})", file=sys.stderr)
+                failed.append(case)
                 continue
             print(f"== {case} done in {time.time() - t0:.0f} s", flush=True)
         summ = json.loads((folder / "summary.json").read_text())
         rows.append(row(case, kind, h, dx, summ))
-    if a.dry_run or not rows:
-        return 0 if a.dry_run else 1
+    if a.dry_run:
+        return 0
+    now = {r["case"] for r in rows}
+    rows = [r for r in earlier if r["case"] not in now] + rows
+    if not rows:
+        return 1
     out.mkdir(parents=True, exist_ok=True)
     (out / "results.json").write_text(json.dumps(rows, indent=2) + "\n")
     fig = Path(a.figure) if a.figure else out / "thickness_study.png"
@@ -217,7 +253,9 @@ def main(argv=None):
     print(f"results: {out / 'results.json'}, figure: {fig}")
     if plot_spacing(rows, out / "spacing_study.png"):
         print(f"spacing study figure: {out / 'spacing_study.png'}")
-    return 0
+    if failed:
+        print(f"failed, not in the table: {' '.join(failed)}", file=sys.stderr)
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

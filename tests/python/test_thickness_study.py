@@ -75,3 +75,37 @@ def test_spacing_study_series_and_figure(tmp_path):
     # one spacing per thickness: no spacing study, no figure
     assert study.spacing_series(rows[1:2] + rows[3:]) == (None, [])
     assert not study.plot_spacing(rows[3:], tmp_path / "none.png") and not (tmp_path / "none.png").exists()
+
+
+def test_include_earlier_rows(tmp_path, capsys):
+    earlier = [study.row(c, "bar", 16.0, dx, fake_summary("bar", 16, n))
+               for c, dx, n in (("bar-h16", 2.0, 8), ("bar-h16-dx1.4", 1.4, 9))]
+    (tmp_path / "earlier.json").write_text(json.dumps(earlier))
+    # bar-h16-dx1.4 is read now (its summary exists) and replaces the included row; bar-h16 is kept
+    (tmp_path / "bar-h16-dx1.4").mkdir()
+    (tmp_path / "bar-h16-dx1.4" / "summary.json").write_text(json.dumps(fake_summary("bar", 16, 11)))
+    argv = ["--cases", "bar-h16-dx1.4", "--out", str(tmp_path), "--yade", "false",
+            "--include", str(tmp_path / "earlier.json")]
+    assert study.main(argv) == 0
+    rows = json.loads((tmp_path / "results.json").read_text())
+    assert [(r["case"], r["transverse_cracks"]) for r in rows] == [("bar-h16", 8), ("bar-h16-dx1.4", 11)]
+    assert (tmp_path / "spacing_study.png").is_file()
+    # a file that is not a results.json, or a row that lacks a measure: an error naming the file
+    (tmp_path / "bad.json").write_text(json.dumps({"case": "bar-h16"}))
+    del earlier[0]["cif"]
+    (tmp_path / "short.json").write_text(json.dumps(earlier))
+    for bad, words in (("bad.json", "not a results.json"), ("short.json", "lacks cif"),
+                       ("missing.json", "cannot read")):
+        with pytest.raises(SystemExit):
+            study.main(argv[:-1] + [str(tmp_path / bad)])
+        err = capsys.readouterr().err
+        assert bad in err and words in err
+
+
+def test_failed_case_sets_exit_status(tmp_path, capsys):
+    (tmp_path / "bar-h8").mkdir()
+    (tmp_path / "bar-h8" / "summary.json").write_text(json.dumps(fake_summary("bar", 8, 12)))
+    # bar-h12 has no summary, so it is run, with a YADE command that fails
+    assert study.main(["--cases", "bar-h8", "bar-h12", "--out", str(tmp_path), "--yade", "false"]) == 1
+    assert [r["case"] for r in json.loads((tmp_path / "results.json").read_text())] == ["bar-h8"]
+    assert "failed, not in the table: bar-h12" in capsys.readouterr().err
