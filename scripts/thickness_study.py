@@ -174,6 +174,13 @@ def table(rows) -> str:
     return "\n".join(lines)
 
 
+# what table() and the figures read of a row
+REQUIRED_KEYS = ("case", "kind", "thickness_mm", "spacing_mm", "particles", "fixed_particles", "time_steps",
+                 "wall_time_s", "first_crack_shrinkage", "full_fractures", "transverse_cracks",
+                 "transverse_spacing_mm", "segments", "clods", "cif", "crack_length_mm", "area_per_length_mm",
+                 "depth_mean_mm")
+
+
 def included_rows(paths):
     """The rows of earlier studies' results.json files, in order; a later file's row replaces an
     earlier one of the same case. ValueError naming the file when one is not a list of rows."""
@@ -191,13 +198,6 @@ def included_rows(paths):
                 raise ValueError(f"--include {path}: row {r['case']!r} lacks {', '.join(missing)}")
             rows[r["case"]] = r
     return list(rows.values())
-
-
-# what table() and the figures read of a row
-REQUIRED_KEYS = ("case", "kind", "thickness_mm", "spacing_mm", "particles", "fixed_particles", "time_steps",
-                 "wall_time_s", "first_crack_shrinkage", "full_fractures", "transverse_cracks",
-                 "transverse_spacing_mm", "segments", "clods", "cif", "crack_length_mm", "area_per_length_mm",
-                 "depth_mean_mm")
 
 
 def main(argv=None):
