@@ -7,7 +7,7 @@ with the Fracturing SPH bar. Needs only Debian's YADE (no hmsph plugin).
 Lengths on the command line are in mm. Writes summary.json (the schema shared with the
 SPH script), dem_crack_maps.png (top and side crack maps) and dem-spheres-*.vtk to --out.
 Under yade-batch, the table's columns (option names, dashes as underscores) set the
-defaults. The model, its calibration and its limits: doc/dem.md; the code: py/hmsph/dem.py.
+defaults. The model, its calibration and its limits: doc/dem.md; the code: py/hmsph/dem/.
 """
 import os
 import sys

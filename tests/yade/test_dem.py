@@ -1,4 +1,4 @@
-"""The DEM bar (py/hmsph/dem.py, scripts/dem_werribee.py): calibration, direct tension,
+"""The DEM bar (py/hmsph/dem/, scripts/dem_werribee.py): calibration, direct tension,
 a small drying bar, the summary schema, the script's command line and bad input.
 
 Runs under tests/yade/conftest.py (YADE booted, O.reset() around each test). About a

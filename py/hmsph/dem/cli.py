@@ -1,0 +1,210 @@
+"""The command line of scripts/dem_werribee.py: options (mm), yade-batch table defaults,
+and the whole run (layout, calibration, scene, drying, outputs)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+from ._checks import _nonneg, _positive, _shrinkage
+from .calibration import calibrate
+from .defaults import DEFAULTS
+from .drying import crack_maps, crack_state, shrink, summary
+from .scene import _yade, bar_layout, build_bar
+
+
+def argument_parser(defaults: dict | None = None) -> argparse.ArgumentParser:
+    """The command line of scripts/dem_werribee.py (lengths in mm). ``defaults``
+    (SI, keys of :data:`DEFAULTS`) override the built-in defaults, e.g. from
+    ``yade.params.table``."""
+    d = dict(DEFAULTS)
+    d.update(defaults or {})
+    mm = 1e3
+    p = argparse.ArgumentParser(
+        prog="yade scripts/dem_werribee.py",
+        description="The drying Werribee bar with YADE's DEM (bonded JCFpm spheres); "
+                    "writes summary.json, crack maps (PNG) and a VTK file to --out.")
+    p.add_argument("--thickness", type=float, default=d["thickness"] * mm, help="bar thickness h [mm] (default %(default)g)")
+    p.add_argument("--spacing", type=float, default=d["spacing"] * mm, help="sphere diameter = lattice spacing [mm] (default %(default)g)")
+    p.add_argument("--length", type=float, default=d["length"] * mm, help="bar length L [mm] (default %(default)g)")
+    p.add_argument("--width", type=float, default=d["width"] * mm, help="bar width b [mm] (default %(default)g)")
+    p.add_argument("--shrinkage", type=float, default=d["shrinkage"], help="final volumetric shrinkage, negative (default %(default)g)")
+    p.add_argument("--duration", type=float, default=d["duration"], help="ramp duration [s] (default %(default)g)")
+    p.add_argument("--hold", type=float, default=d["hold"], help="time held at the final shrinkage [s] (default %(default)g)")
+    p.add_argument("--gwc", type=float, default=d["gwc"], help="water content of the clay [%%] (default %(default)g)")
+    p.add_argument("--damping", type=float, default=d["damping"], help="NewtonIntegrator damping (default %(default)g)")
+    p.add_argument("--scatter", type=float, default=d["scatter"], help="relative std of the bond strengths (default %(default)g)")
+    p.add_argument("--seed", type=int, default=d["seed"], help="seed of the strength scatter (default %(default)d)")
+    p.add_argument("--density-scale", "--mass-scaling", dest="density_scale", type=float, default=d["density_scale"],
+                   help="mass scaling: density x k >= 1, time step x sqrt(k) (default %(default)g)")
+    p.add_argument("--timestep-safety", type=float, default=d["timestep_safety"], help="fraction of the critical time step (default %(default)g)")
+    p.add_argument("--modulus", choices=("biaxial", "young"), default=d["modulus"], help="lattice modulus E/(1-nu) or E (default %(default)s)")
+    p.add_argument("--new-contacts", action=argparse.BooleanOptionalAction, default=bool(d["new_contacts"]),
+                   help="keep detecting new contacts after bonding (default %(default)s)")
+    p.add_argument("--threads", type=int, default=d["threads"], help="OpenMP threads (default: YADE's -j)")
+    p.add_argument("--out", default=d["out"], help="output folder (default %(default)s)")
+    p.add_argument("--vtk", action=argparse.BooleanOptionalAction, default=bool(d["vtk"]), help="write a VTK file of the spheres (default %(default)s)")
+    p.add_argument("--progress-period", type=float, default=d["progress_period"], help="wall seconds between progress lines (default %(default)g)")
+    return p
+
+
+def parse_options(argv=None, defaults: dict | None = None) -> dict:
+    """Parse and check the command line; returns the options in SI units (keys of
+    :data:`DEFAULTS`). Raises ValueError naming the option on bad input (and before
+    anything is built)."""
+    ns = argument_parser(defaults).parse_args(argv)
+    mm = 1e-3
+    opts = {
+        "thickness": ns.thickness * mm, "spacing": ns.spacing * mm,
+        "length": ns.length * mm, "width": ns.width * mm,
+        "shrinkage": ns.shrinkage, "duration": ns.duration, "hold": ns.hold,
+        "gwc": ns.gwc, "damping": ns.damping, "scatter": ns.scatter, "seed": ns.seed,
+        "density_scale": ns.density_scale, "timestep_safety": ns.timestep_safety,
+        "modulus": ns.modulus, "new_contacts": ns.new_contacts, "threads": ns.threads,
+        "out": ns.out, "vtk": ns.vtk, "progress_period": ns.progress_period,
+        "shrink_every": DEFAULTS["shrink_every"],
+    }
+    for name in ("thickness", "spacing", "length", "width"):
+        v = getattr(ns, name)
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"--{name} must be a positive length in mm, got {v!r}")
+    for name in ("thickness", "width", "length"):
+        if ns.spacing > getattr(ns, name) * (1 + 1e-12):
+            raise ValueError(f"--spacing {ns.spacing:g} mm is larger than --{name} "
+                             f"{getattr(ns, name):g} mm: the bar needs at least one "
+                             f"particle across its {name}")
+    _shrinkage(ns.shrinkage)
+    _positive("--duration", ns.duration, "s")
+    _nonneg("--hold", ns.hold, "s")
+    if not 0 <= ns.damping < 1:
+        raise ValueError(f"--damping must be in [0, 1), got {ns.damping!r}")
+    if not 0 <= ns.scatter <= 1:
+        raise ValueError(f"--scatter must be in [0, 1], got {ns.scatter!r}")
+    if not (math.isfinite(ns.density_scale) and ns.density_scale >= 1):
+        raise ValueError(f"--density-scale must be >= 1, got {ns.density_scale!r}")
+    if not 0 < ns.timestep_safety <= 1:
+        raise ValueError(f"--timestep-safety must be in (0, 1], got {ns.timestep_safety!r}")
+    if ns.threads is not None and ns.threads < 1:
+        raise ValueError(f"--threads must be >= 1, got {ns.threads!r}")
+    _positive("--progress-period", ns.progress_period, "s")
+    from hmsph import materials
+    try:
+        materials.werribee_clay(ns.gwc)
+    except ValueError as e:
+        raise ValueError(f"--gwc: {e}") from None
+    return opts
+
+
+def table_defaults() -> dict:
+    """Defaults from ``yade.params.table`` (yade-batch), in SI units.
+
+    Under yade-batch (YADE_BATCH set) the table line is read with
+    ``utils.readParamsFromTable``; its columns may be any option name with dashes as
+    underscores (lengths in mm, as on the command line). Returns {} outside a batch."""
+    try:
+        from yade import params, utils
+    except ImportError:
+        return {}
+    if os.environ.get("YADE_BATCH") and not hasattr(params, "table"):
+        mm = {k: DEFAULTS[k] * 1e3 for k in ("thickness", "spacing", "length", "width")}
+        base = {k: v for k, v in DEFAULTS.items() if v is not None}
+        base.update(mm)
+        utils.readParamsFromTable(noTableOk=True, **base)
+    table = getattr(params, "table", None)
+    if table is None:
+        return {}
+    out = {}
+    for key in DEFAULTS:
+        if hasattr(table, key):
+            v = getattr(table, key)
+            out[key] = v * 1e-3 if key in ("thickness", "spacing", "length", "width") else v
+    if os.environ.get("YADE_BATCH") and "out" not in _table_columns():
+        # one folder per table line, so that the jobs of a batch do not overwrite
+        from yade import O
+        desc = str(O.tags["description"]) if "description" in O.tags.keys() else "job"
+        safe = "".join(c if c.isalnum() or c in "-_.=," else "_" for c in desc)
+        out["out"] = str(Path(DEFAULTS["out"]) / safe)
+    return out
+
+
+def _table_columns() -> set:
+    """Column names of the yade-batch table line (empty outside a batch)."""
+    from yade import O
+    params = str(O.tags["params"]) if "params" in O.tags.keys() else ""
+    return {kv.split("=", 1)[0] for kv in params.split(",") if "=" in kv}
+
+
+def run(opts: dict, *, progress=print) -> dict:
+    """The whole DEM run: layout, calibration, scene, drying, crack maps, outputs.
+
+    ``opts`` as returned by :func:`parse_options` (SI units). Resets the current
+    scene. Writes to ``opts["out"]``: summary.json, dem_crack_maps.png (top and side
+    view), dem_spheres-*.vtk (if ``opts["vtk"]``). Returns the summary dict.
+    """
+    O, _, _ = _yade()
+    from hmsph import analysis, materials, plots
+    o = dict(DEFAULTS)
+    o.update(opts)
+    layout = bar_layout(o["thickness"], o["spacing"], length=o["length"], width=o["width"])
+    mat = materials.werribee_clay(o["gwc"])
+    calib = calibrate(mat, o["spacing"], modulus=o["modulus"], mass_scaling=o["density_scale"],
+                      timestep_safety=o["timestep_safety"])
+    out = Path(o["out"])
+    out.mkdir(parents=True, exist_ok=True)
+    O.reset()
+    t_build = time.time()
+    scene = build_bar(layout, calib, scatter=o["scatter"], seed=o["seed"], damping=o["damping"],
+                      new_contacts=o["new_contacts"], threads=o["threads"])
+    scene.parameters.update({"shrinkage": o["shrinkage"], "duration_s": o["duration"],
+                             "hold_s": o["hold"], "gwc": o["gwc"],
+                             "density_scale": o["density_scale"], "modulus": o["modulus"],
+                             "timestep_safety": o["timestep_safety"],
+                             "shrink_every": o["shrink_every"],
+                             "material": mat.as_dict(),
+                             "base": "one layer of fixed spheres under the bar, unbreakable bonds",
+                             "free_faces": "sides and top"})
+    build_s = time.time() - t_build
+    if progress:
+        progress(f"DEM bar {layout.dims['length']*1e3:g} x {layout.dims['width']*1e3:g} x "
+                 f"{layout.dims['thickness']*1e3:g} mm, spacing {layout.spacing*1e3:g} mm: "
+                 f"{layout.n_real} spheres + {layout.n_fixed} fixed, {scene.n_bonds} bonds, "
+                 f"dt {O.dt:.3e} s, {int(math.ceil((o['duration'] + o['hold']) / O.dt))} steps, "
+                 f"{O.numThreads} thread(s) (built in {build_s:.1f} s)")
+    result = shrink(scene, o["shrinkage"], o["duration"], hold=o["hold"], every=o["shrink_every"],
+                    progress=progress, progress_period=o["progress_period"])
+    state = crack_state(scene)
+    maps = crack_maps(scene, state)
+    measures = analysis.crack_measures(maps)
+    summ = summary(scene, result, measures, state=state, extra={"build_time_s": build_s})
+    analysis.save_summary(summ, out / "summary.json")
+    title = (f"DEM (JCFpm), h = {layout.dims['thickness']*1e3:g} mm, dx = {layout.spacing*1e3:g} mm, "
+             f"shrinkage {result['final_shrinkage']:+.3f}: "
+             f"{measures.get('n_transverse_cracks')} transverse cracks")
+    plots.save_crack_maps(maps, out / "dem_crack_maps.png", title=title,
+                          value_label="damage index (broken / initial bonds)")
+    if o["vtk"]:
+        from yade import export
+        vtk = export.VTKExporter(str(out / "dem"))
+        vtk.exportSpheres(ids=[int(i) for i in scene.ids], what={
+            "damage": "b.state.damageIndex", "brokenBonds": "b.state.nbBrokenBonds",
+            "displacement": "b.state.pos - b.state.refPos"})
+    if progress:
+        m = measures
+        progress(f"done: {summ['broken_bonds']} broken bonds, first crack at shrinkage "
+                 f"{summ['first_crack_shrinkage']}, {m['n_transverse_cracks']} transverse cracks, "
+                 f"CIF {m['crack_intensity_factor']:.3f}, crack length "
+                 f"{m['total_crack_length_m']*1e3:.1f} mm; wall {summ['wall_time_s']:.1f} s; "
+                 f"outputs in {out}")
+    return summ
+
+
+def main(argv=None) -> dict:
+    """Command-line entry: parse (with yade-batch table defaults), run, return the
+    summary. ``argv`` defaults to sys.argv[1:]."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    opts = parse_options(argv, defaults=table_defaults())
+    return run(opts)
