@@ -1,0 +1,87 @@
+"""Crack maps and CIAS-style crack measures from particle data (doc/analysis.md).
+
+Works on any particle set -- the SPH lattice, a DEM packing -- given particle centres
+and a per-particle crack indicator. Pure numpy + scipy.ndimage; no YADE.
+
+Pipeline:
+
+1. :func:`crack_maps` (:mod:`~hmsph.analysis.maps`) bins the particles into voxels of
+   the particle spacing dx and builds a :class:`CrackMaps`: the top-surface crack map
+   (one pixel per particle column, True where the column's top particle is cracked),
+   the depth the crack reaches from the top in each column, and a side view (cracked
+   anywhere across the width) with the crack depth profile along x.
+2. :func:`crack_measures` (:mod:`~hmsph.analysis.measures`) reads the top map the way
+   CIAS (Liu et al. 2013) reads a laboratory photograph: crack intensity factor,
+   skeleton (:func:`skeletonize`, :mod:`~hmsph.analysis.skeleton`), nodes and segments
+   of the skeleton graph, total crack length, mean crack width, clods; plus crack
+   depths and, for bars, transverse cracks and their spacing.
+3. :func:`summarize` does both and returns a JSON-ready dict; :func:`save_summary`
+   writes it.
+
+Every public name is importable from ``hmsph.analysis``.
+
+Conventions: image arrays are indexed ``[i, j]`` with i along x and j along y (side
+view: ``[i, k]``, k along z); all lengths in metres, areas in m^2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = [
+    "CrackMaps",
+    "cracked_mask",
+    "estimate_spacing",
+    "crack_maps",
+    "maps_for_sample",
+    "top_crack_map",
+    "side_crack_map",
+    "skeletonize",
+    "skeleton_graph",
+    "count_clods",
+    "transverse_cracks",
+    "crack_measures",
+    "summarize",
+    "save_summary",
+    "load_summary",
+]
+
+from .maps import (MAX_VOXELS, CrackMaps, crack_maps, cracked_mask, estimate_spacing,  # noqa: F401
+                   maps_for_sample, side_crack_map, top_crack_map)
+from .skeleton import skeleton_graph, skeletonize  # noqa: F401
+from .measures import TRANSVERSE_RULES, count_clods, crack_measures, summarize, transverse_cracks  # noqa: F401
+
+
+def _plain(obj):
+    """Convert numpy scalars/arrays to plain Python, NaN/inf to None."""
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _plain(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        f = float(obj)
+        return f if math.isfinite(f) else None
+    return obj
+
+
+def save_summary(summary: dict, path) -> Path:
+    """Write a summary dict as JSON (numpy values made plain, NaN as null)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(_plain(summary), indent=2, allow_nan=False) + "\n")
+    return path
+
+
+def load_summary(path) -> dict:
+    """Read a summary written by :func:`save_summary`."""
+    return json.loads(Path(path).read_text())

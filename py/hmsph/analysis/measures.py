@@ -1,0 +1,346 @@
+"""CIAS-style measures of a crack map: crack intensity factor, length, width, segments,
+nodes, clods, depths; for bars, the transverse cracks and their spacing."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy import ndimage
+
+from .maps import CrackMaps, crack_maps
+from .skeleton import _EIGHT, skeleton_graph, skeletonize
+
+_FOUR = ndimage.generate_binary_structure(2, 1)
+
+
+def count_clods(top, inside, *, min_pixels=1):
+    """Clods: connected regions of intact pixels, 4-connected (so a diagonal,
+    8-connected crack line separates them). Returns (count, areas in pixels) of the
+    regions with at least ``min_pixels`` pixels."""
+    intact = np.asarray(inside, dtype=bool) & ~np.asarray(top, dtype=bool)
+    labels, n = ndimage.label(intact, structure=_FOUR)
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)[1:]
+    sizes = sizes[sizes >= min_pixels]
+    return int(len(sizes)), sizes
+
+
+def _bar_axis(inside, bar_axis):
+    if bar_axis is None:
+        return None
+    if bar_axis == "auto":
+        ii, jj = np.nonzero(inside)
+        if len(ii) == 0:
+            return None
+        ex, ey = np.ptp(ii) + 1, np.ptp(jj) + 1
+        if max(ex, ey) < 2 * min(ex, ey):
+            return None  # not elongated: no transverse-crack measures
+        return 0 if ex >= ey else 1
+    if bar_axis not in (0, 1):
+        raise ValueError(f"bar_axis must be 0, 1, 'auto' or None, got {bar_axis!r}")
+    return bar_axis
+
+
+def _run_lengths(img: np.ndarray, axis: int) -> np.ndarray:
+    """Length of the run of True pixels along image ``axis`` that each pixel belongs
+    to (0 where False)."""
+    a = np.moveaxis(np.asarray(img, dtype=bool), axis, -1)
+    m, n = a.shape
+    if a.size == 0:
+        return np.zeros(np.moveaxis(a, -1, axis).shape, dtype=int)
+    start = a & ~np.concatenate([np.zeros((m, 1), dtype=bool), a[:, :-1]], axis=1)
+    rid = np.where(a, np.cumsum(start.ravel()).reshape(m, n), 0)
+    lengths = np.where(a, np.bincount(rid.ravel())[rid], 0)
+    return np.moveaxis(lengths, -1, axis)
+
+
+def _transverse_oriented(top: np.ndarray, axis: int) -> np.ndarray:
+    """The crack pixels that run across the bar: those whose run of crack pixels along
+    the bar is not longer than their run across it. A longitudinal crack (and the
+    pixels where it crosses a transverse one) drops out; transverse, kinked, wide and
+    45-degree cracks stay."""
+    along = _run_lengths(top, axis)
+    across = _run_lengths(top, 1 - axis)
+    return top & (along <= across)
+
+
+#: Transverse-crack rules of :func:`transverse_cracks`.
+TRANSVERSE_RULES = ("oriented", "components")
+
+
+def transverse_cracks(maps: CrackMaps, *, axis=0, min_span=0.8, rule="oriented",
+                      max_offset=3) -> list:
+    """Transverse cracks of a bar whose length lies along image axis ``axis``.
+
+    Span: the fraction of the width's pixel rows (rows across the bar that hold inside
+    pixels) in which a set of crack pixels has a pixel.
+
+    ``rule="oriented"`` (default; doc/analysis.md, "Transverse cracks"): a transverse
+    crack is a connected crack path across ``min_span`` of the width within a narrow
+    band of columns:
+
+    1. the crack pixels whose run of crack pixels along the bar is longer than their
+       run across it (longitudinal cracks, and where they cross transverse ones) are
+       set aside (:func:`_transverse_oriented`);
+    2. pieces: 8-connected components of the other crack pixels spanning at least
+       ``min(0.2, min_span)`` (smaller ones are noise);
+    3. groups: pieces whose column intervals along the bar overlap;
+    4. a group is a transverse crack if the full top map restricted to its columns has
+       an 8-connected component spanning ``min_span``; that component is reported;
+    5. neighbouring groups that do not cross on their own, at most ``max_offset``
+       columns apart, are tried together (the halves of a crack offset where a
+       longitudinal crack cuts it);
+    6. a crossing group holds several cracks when it has minimal crossing sub-bands
+       (no smaller band inside them crosses) with a column between them that is not
+       cracked across (cracked fraction below ``min_span``): cracks side by side
+       joined by a blob or a short bridge. It is cut at the least cracked such column.
+
+    So k transverse cracks joined by a longitudinal crack count k, a crack two pixels
+    wide counts once, and a line of pixels with gaps (no connected path across) counts
+    zero.
+
+    ``rule="components"``: the earlier rule, an 8-connected component of the whole top
+    map spanning ``min_span``; cracks joined by a longitudinal crack count once.
+
+    Each crack is reported with its position along the bar (mean coordinate of its
+    pixels, [m]), ``band`` (first and last pixel centre along the bar [m]), span
+    fraction, area [m^2], mean width along the bar (area / (rows covered * dx), [m])
+    and maximum and mean depth from the top [m]. Sorted by position.
+    """
+    if not 0 < min_span <= 1:
+        raise ValueError(f"min_span must be in (0, 1], got {min_span!r}")
+    if rule not in TRANSVERSE_RULES:
+        raise ValueError(f"rule must be one of {TRANSVERSE_RULES}, got {rule!r}")
+    if isinstance(max_offset, bool) or not isinstance(max_offset, (int, np.integer)) or max_offset < 0:
+        raise ValueError(f"max_offset must be an integer >= 0, got {max_offset!r}")
+    top, inside, dx = maps.top, maps.inside, maps.spacing
+    rows_total = int(np.count_nonzero(inside.any(axis=axis)))
+    coords = maps.origin[axis] + dx * np.arange(top.shape[axis])
+    if rows_total == 0 or not top.any():
+        return []
+
+    def describe(comp):
+        rows = int(np.count_nonzero(comp.any(axis=axis)))
+        along = np.nonzero(comp)[axis]
+        depth = maps.column_depth[comp]
+        return {
+            "position": float(coords[along].mean()),
+            "band": [float(coords[along.min()]), float(coords[along.max()])],
+            "span": float(rows / rows_total),
+            "area": float(comp.sum() * dx * dx),
+            "width": float(comp.sum() / rows * dx),
+            "depth_max": float(depth.max()),
+            "depth_mean": float(depth.mean()),
+        }
+
+    def span_of(comp):
+        return int(np.count_nonzero(comp.any(axis=axis))) / rows_total
+
+    found = []
+    if rule == "components":
+        labels, n = ndimage.label(top, structure=_EIGHT)
+        for lab in range(1, n + 1):
+            comp = labels == lab
+            if span_of(comp) + 1e-12 >= min_span:
+                found.append(describe(comp))
+        return sorted(found, key=lambda c: c["position"])
+
+    # 1-2. Pieces of crack running across the bar.
+    oriented = _transverse_oriented(top, axis)
+    labels, n = ndimage.label(oriented, structure=_EIGHT)
+    if n == 0:
+        return []
+    piece_span = min(0.2, min_span)
+    intervals = []
+    for lab, sl in enumerate(ndimage.find_objects(labels), start=1):
+        comp = labels[sl] == lab
+        if span_of(comp) + 1e-12 >= piece_span:
+            intervals.append((sl[axis].start, sl[axis].stop - 1))
+    # 3. Groups: overlapping column intervals.
+    groups = []
+    for lo, hi in sorted(intervals):
+        if groups and lo <= groups[-1][1]:
+            groups[-1][1] = max(groups[-1][1], hi)
+        else:
+            groups.append([lo, hi])
+
+    # 4. A connected path across the width within a band of columns [lo, hi].
+    img = np.moveaxis(top, axis, 0)             # [along, across]
+    cracked_fraction = img.sum(axis=1) / rows_total
+
+    def crossing(lo, hi):
+        blab, bn = ndimage.label(img[lo:hi + 1], structure=_EIGHT)
+        if bn == 0:
+            return None
+        rows = np.zeros(bn + 1, dtype=int)
+        for lab, sl in enumerate(ndimage.find_objects(blab), start=1):
+            rows[lab] = np.count_nonzero((blab[sl] == lab).any(axis=0))
+        lab = int(np.argmax(rows))
+        if rows[lab] / rows_total + 1e-12 < min_span:
+            return None
+        comp = np.zeros(img.shape, dtype=bool)
+        comp[lo:hi + 1] = blab == lab
+        return np.moveaxis(comp, 0, axis)
+
+    # 5. Neighbouring groups that do not cross on their own (pieces of one crack
+    #    offset where a longitudinal crack cuts it) are joined when at most
+    #    ``max_offset`` columns apart and crossing together.
+    bands, pending = [], None
+    for lo, hi in groups:
+        if crossing(lo, hi) is not None:
+            bands.append((lo, hi))
+            pending = None
+        elif pending is not None and lo - pending[1] - 1 <= max_offset:
+            if crossing(pending[0], hi) is not None:
+                bands.append((pending[0], hi))
+                pending = None
+            else:
+                pending = [pending[0], hi]
+        else:
+            pending = [lo, hi]
+
+    # 6. A crossing group may hold several cracks side by side (joined by a blob or a
+    #    short bridge). Its minimal crossing sub-bands (no smaller band inside crosses)
+    #    are picked from the left, each separated from the last one picked by a column
+    #    that is not cracked across (cracked fraction below min_span); the group is
+    #    cut at the least cracked such column between two picked sub-bands.
+    def split(lo, hi):
+        minimal = []
+        for b in range(lo, hi + 1):
+            a = b
+            while a >= lo and crossing(a, b) is None:
+                a -= 1
+            if a >= lo and (a == b or crossing(a, b - 1) is None):
+                minimal.append((a, b))
+        picked = []
+        for a, b in minimal:                       # sorted by their right end
+            if not picked or (cracked_fraction[picked[-1][1] + 1:a] + 1e-12 < min_span).any():
+                picked.append((a, b))
+        if len(picked) < 2:
+            return [crossing(lo, hi)]
+        cuts = [p[1] + 1 + int(np.argmin(cracked_fraction[p[1] + 1:q[0]]))
+                for p, q in zip(picked, picked[1:])]
+        edges = [lo - 1] + cuts + [hi + 1]
+        return [crossing(x + 1, y - 1) for x, y in zip(edges, edges[1:])]
+
+    for lo, hi in bands:
+        found.extend(describe(c) for c in split(lo, hi) if c is not None)
+    return sorted(found, key=lambda c: c["position"])
+
+
+# ------------------------------------------------------------------- measures
+
+def crack_measures(maps: CrackMaps, *, bar_axis="auto", min_span=0.8, spur_length=2,
+                   min_clod_pixels=1, close_gaps=0, transverse_rule="oriented") -> dict:
+    """CIAS-style measures of a :class:`CrackMaps` (definitions in doc/analysis.md).
+
+    Args:
+        maps: from :func:`crack_maps`.
+        bar_axis: image axis along the bar (0 = x, 1 = y) for the transverse-crack
+            measures; ``"auto"``: the longer axis of the sample if it is at least twice
+            the shorter, else none; ``None``: none.
+        min_span: fraction of the width a transverse crack must span.
+        transverse_rule: how transverse cracks are told apart (:func:`transverse_cracks`):
+            ``"oriented"`` (default) counts the cracks across the bar even when a
+            longitudinal crack joins them; ``"components"`` counts connected
+            components of the whole map (the rule before).
+        spur_length: skeleton end branches of at most this many pixels hanging off a
+            junction are removed before counting (thinning artefacts); 0 keeps all.
+        min_clod_pixels: clods smaller than this many pixels are not counted.
+        close_gaps: morphological closing (3x3, this many iterations) of the top map
+            before measuring, to bridge one-pixel gaps in cracks mapped from an
+            irregular packing (like CIAS's crack bridging); 0 (default) measures the
+            map as it is. The closed map is used for every measure.
+
+    Returns:
+        A dict of plain floats, ints, lists and None (JSON-ready). Lengths in m, areas
+        in m^2. Undefined values (e.g. the spacing of fewer than two cracks) are None.
+    """
+    dx = maps.spacing
+    px = dx * dx
+    top, inside = maps.top, maps.inside
+    if int(close_gaps) < 0:
+        raise ValueError(f"close_gaps must be >= 0, got {close_gaps!r}")
+    if transverse_rule not in TRANSVERSE_RULES:
+        raise ValueError(f"transverse_rule must be one of {TRANSVERSE_RULES}, got {transverse_rule!r}")
+    if close_gaps:
+        padded = np.pad(top, int(close_gaps), mode="reflect")
+        closed = ndimage.binary_closing(padded, structure=_EIGHT, iterations=int(close_gaps))
+        c = int(close_gaps)
+        top = closed[c:-c, c:-c] & inside
+        maps = replace(maps, top=top, column_depth=np.where(top, maps.column_depth, 0.0))
+    n_inside = int(inside.sum())
+    n_crack = int(top.sum())
+    skel = skeletonize(top, inside)
+    graph = skeleton_graph(skel, inside, dx, image=top, spur_length=spur_length)
+    length = graph["length"]
+    n_clods, clod_sizes = count_clods(top, inside, min_pixels=min_clod_pixels)
+    depth = maps.column_depth[top]
+
+    out = {
+        "spacing_m": float(dx),
+        "image_shape": [int(s) for s in top.shape],
+        "n_particles": int(maps.n_particles),
+        "total_area_m2": n_inside * px,
+        "crack_area_m2": n_crack * px,
+        "crack_intensity_factor": n_crack / n_inside if n_inside else 0.0,
+        "n_crack_pixels": n_crack,
+        "total_crack_length_m": length,
+        "mean_crack_width_m": (n_crack * px / length) if length > 0 else 0.0,
+        "n_segments": graph["n_segments"],
+        "mean_segment_length_m": (length / graph["n_segments"]) if graph["n_segments"] else 0.0,
+        "n_nodes": graph["n_nodes"],
+        "n_junctions": graph["n_junctions"],
+        "n_ends": graph["n_ends"],
+        "n_boundary_ends": graph["n_boundary_ends"],
+        "junction_degrees": graph["junction_degrees"],
+        "n_clods": n_clods,
+        "mean_clod_area_m2": float(clod_sizes.mean() * px) if n_clods else 0.0,
+        "crack_depth_max_m": float(depth.max()) if n_crack else 0.0,
+        "crack_depth_mean_m": float(depth.mean()) if n_crack else 0.0,
+        "mean_opening_m": None,
+        "max_opening_m": None,
+    }
+    if maps.top_opening is not None and n_crack:
+        o = maps.top_opening[top]
+        o = o[np.isfinite(o)]
+        if len(o):
+            out["mean_opening_m"] = float(o.mean())
+            out["max_opening_m"] = float(o.max())
+
+    axis = _bar_axis(inside, bar_axis)
+    out["bar_axis"] = axis
+    if axis is None:
+        out.update({"n_transverse_cracks": None, "transverse_crack_positions_m": None,
+                    "transverse_spacing_mean_m": None, "transverse_spacing_ends_m": None,
+                    "bar_length_m": None, "transverse_cracks": None})
+    else:
+        cracks = transverse_cracks(maps, axis=axis, min_span=min_span, rule=transverse_rule)
+        cols = np.nonzero(inside.any(axis=1 - axis))[0]
+        bar_length = float((cols.max() - cols.min() + 1) * dx) if len(cols) else 0.0
+        positions = [c["position"] for c in cracks]
+        n = len(cracks)
+        out.update({
+            "n_transverse_cracks": n,
+            "transverse_crack_positions_m": positions,
+            "transverse_spacing_mean_m": float(np.mean(np.diff(positions))) if n >= 2 else None,
+            "transverse_spacing_ends_m": bar_length / (n + 1),
+            "bar_length_m": bar_length,
+            "transverse_cracks": cracks,
+        })
+    out["parameters"] = {"min_span": float(min_span), "transverse_rule": str(transverse_rule),
+                         "spur_length": int(spur_length),
+                         "min_clod_pixels": int(min_clod_pixels),
+                         "close_gaps": int(close_gaps),
+                         "crack_connectivity": 8, "clod_connectivity": 4}
+    return out
+
+
+def summarize(positions, cracked, *, measures=None, **map_kwargs) -> dict:
+    """:func:`crack_maps` then :func:`crack_measures`; returns the measures dict.
+
+    ``measures`` is a dict of keywords for :func:`crack_measures`; the other keywords go
+    to :func:`crack_maps`.
+    """
+    maps = crack_maps(positions, cracked, **map_kwargs)
+    return crack_measures(maps, **(measures or {}))
