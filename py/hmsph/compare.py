@@ -41,6 +41,8 @@ from pathlib import Path
 
 import numpy as np
 
+from hmsph.framework import checks
+
 __all__ = [
     "MODELS",
     "DEFAULTS",
@@ -142,15 +144,11 @@ def parse_options(argv=None) -> dict:
         v = getattr(ns, key)
         o[key] = v * 1e-3 if key in _LENGTHS else v
     for key in ("length", "width", "thickness", "spacing", "duration", "progress_period"):
-        v = getattr(ns, key)
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"--{key.replace('_', '-')} must be positive, got {v!r}")
-    if not (math.isfinite(ns.hold) and ns.hold >= 0):
-        raise ValueError(f"--hold must be >= 0, got {ns.hold!r}")
-    if ns.threads < 1:
-        raise ValueError(f"--threads must be >= 1, got {ns.threads!r}")
-    if ns.timeout is not None and not ns.timeout > 0:
-        raise ValueError(f"--timeout must be positive, got {ns.timeout!r}")
+        checks.positive(f"--{key.replace('_', '-')}", getattr(ns, key), "mm" if key in _LENGTHS else "s")
+    checks.non_negative("--hold", ns.hold, "s")
+    checks.integer("--threads", ns.threads, 1)
+    if ns.timeout is not None:
+        checks.positive("--timeout", ns.timeout, "s")
     o["sph_args"] = [t for s in ns.sph_args for t in shlex.split(s)]
     o["dem_args"] = [t for s in ns.dem_args for t in shlex.split(s)]
     for model, extra in (("SPH", o["sph_args"]), ("DEM", o["dem_args"])):

@@ -36,10 +36,11 @@ import resource
 import sys
 import time
 from dataclasses import dataclass, field
-from numbers import Integral, Real
 from pathlib import Path
 
 import numpy as np
+
+from hmsph.framework import checks
 
 __all__ = [
     "DEFAULTS",
@@ -94,33 +95,6 @@ DEFAULTS = {
 
 _LENGTHS = ("length", "width", "thickness", "diameter", "spacing")
 _PROG = {"bar": "yade scripts/werribee.py", "disc": "yade scripts/disc.py"}
-
-
-# ------------------------------------------------------------------------ checks
-
-def _number(name, value):
-    if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _positive(name, value, unit=""):
-    v = _number(name, value)
-    if not v > 0:
-        raise ValueError(f"{name} must be positive{' [' + unit + ']' if unit else ''}, got {value!r}")
-    return v
-
-
-def _shrinkage(name, value):
-    v = _number(name, value)
-    if not -1.0 < v < 0.0:
-        raise ValueError(f"{name} must be a negative volumetric strain in (-1, 0) "
-                         f"(-0.05 for 5 % shrinkage), got {value!r}")
-    return v
-
-
-def _option(name):
-    return "--" + name.replace("_", "-")
 
 
 # ------------------------------------------------------------------------- setup
@@ -217,34 +191,25 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     o.update({k: v for k, v in (opts or {}).items()})
 
     for name in ("spacing", "thickness") + (("length", "width") if kind == "bar" else ("diameter",)):
-        _positive(name, o[name], "m")
-    for name in ("duration", "density_scale", "courant", "progress_period"):
-        _positive(name, o[name])
-    if _number("hold", o["hold"]) < 0:
-        raise ValueError(f"hold must be >= 0 s, got {o['hold']!r}")
-    if not 0 <= _number("damping", o["damping"]) < 1:
-        raise ValueError(f"damping must be in [0, 1), got {o['damping']!r}")
-    if not o["courant"] <= 1:
-        raise ValueError(f"courant must be in (0, 1], got {o['courant']!r}")
-    if not 0 <= _number("crack_threshold", o["crack_threshold"]) < 1:
-        raise ValueError(f"crack_threshold must be in [0, 1), got {o['crack_threshold']!r}")
-    for name in ("threads", "vtk_every", "vtk_frames"):
-        v = o[name]
-        if v is None and name != "vtk_frames":
-            continue
-        if isinstance(v, bool) or not isinstance(v, Integral):
-            raise ValueError(f"{name} must be an integer, got {v!r}")
-        if v < (1 if name == "threads" else 0):
-            raise ValueError(f"{name} must be >= {1 if name == 'threads' else 0}, got {v!r}")
+        checks.positive(name, o[name], "m")
+    for name in ("duration", "density_scale", "progress_period"):
+        checks.positive(name, o[name])
+    checks.non_negative("hold", o["hold"], "s")
+    checks.in_range("damping", o["damping"], 0, 1)
+    checks.in_range("courant", o["courant"], 0, 1, low_open=True, high_open=False)
+    checks.in_range("crack_threshold", o["crack_threshold"], 0, 1)
+    for name, minimum in (("threads", 1), ("vtk_every", 0), ("vtk_frames", 0)):
+        if o[name] is not None or name == "vtk_frames":
+            checks.integer(name, o[name], minimum)
 
     if kind == "bar":
-        top = bottom = _shrinkage("shrinkage", o["shrinkage"])
-        mat0 = materials.werribee_clay(_number("gwc", o["gwc"]))
+        top = bottom = checks.shrinkage("shrinkage", o["shrinkage"])
+        mat0 = materials.werribee_clay(checks.number("gwc", o["gwc"]))
         sample = samples.werribee_bar(o["length"], o["width"], o["thickness"], o["spacing"])
     else:
-        top = _shrinkage("top_shrinkage", o["top_shrinkage"])
-        bottom = _shrinkage("bottom_shrinkage", o["bottom_shrinkage"])
-        mat0 = materials.disc_material(gwc_for_density=_number("gwc", o["gwc"]))
+        top = checks.shrinkage("top_shrinkage", o["top_shrinkage"])
+        bottom = checks.shrinkage("bottom_shrinkage", o["bottom_shrinkage"])
+        mat0 = materials.disc_material(gwc_for_density=checks.number("gwc", o["gwc"]))
         materials._check_gwc(o["gwc"])
         sample = samples.disc(o["diameter"], o["thickness"], o["spacing"])
     mat = mat0.with_density(mat0.density * o["density_scale"])
@@ -521,9 +486,8 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     summ = analysis.load_summary(out / "summary.json")
     f = dict(np.load(out / "fields.npz"))
     par = summ["parameters"]
-    thr = par["crack_threshold"] if crack_threshold is None else float(crack_threshold)
-    if not 0 <= thr < 1:
-        raise ValueError(f"crack_threshold must be in [0, 1), got {crack_threshold!r}")
+    thr = checks.in_range("crack_threshold",
+                          par["crack_threshold"] if crack_threshold is None else crack_threshold, 0, 1)
     sample = summ["sample"]
     kind = sample["kind"]
     maps = _maps_from(kind, f, sample["spacing_m"], tuple(sample["footprint_m"]), thr)

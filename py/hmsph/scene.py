@@ -13,6 +13,8 @@ import math
 
 import numpy as np
 
+from hmsph.framework import checks
+
 
 def _yade():
     try:
@@ -24,16 +26,6 @@ def _yade():
         raise ImportError("YADE is running without the hmsph plugin (libhmsph.so not found in yade.config.libDir); "
                           "install it (cmake --install build) or run through build/yade-hmsph")
     return O, wrapper
-
-
-def _positive(name, value):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be positive and finite, got {value!r}")
-    return v
 
 
 def material(props=None, **overrides):
@@ -63,7 +55,7 @@ def particle(center, spacing, mat, boundary=False):
 
     A boundary (virtual) particle is fixed (all DOFs blocked) and never cracks."""
     O, w = _yade()
-    dx = _positive("spacing", spacing)
+    dx = checks.positive("spacing", spacing, "m")
     c = [float(x) for x in center]
     if len(c) != 3 or not all(math.isfinite(x) for x in c):
         raise ValueError(f"center must be 3 finite numbers, got {center!r}")
@@ -124,8 +116,7 @@ def engines(damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0
     i.e. of half the spacing). SPH pairs live within 2h, so a small sweep distance keeps
     the collider's candidate pairs (cube of side 4h + 2 verlet) close to the real ones."""
     O, w = _yade()
-    if not (0 <= float(damping) < 1):
-        raise ValueError(f"damping must be in [0, 1), got {damping!r}")
+    damping = checks.in_range("damping", damping, 0, 1)
     e = [w.ForceResetter(),
          w.InsertionSortCollider([w.Bo1_SphParticle_Aabb()], verletDist=float(verlet), label="collider"),
          w.InteractionLoop([w.Ig2_SphParticle_SphParticle_SphGeom()],

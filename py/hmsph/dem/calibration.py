@@ -6,7 +6,8 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from ._checks import _positive
+from hmsph.framework import checks
+
 from .defaults import DEFAULTS
 
 
@@ -124,19 +125,14 @@ def calibrate(material=None, spacing: float = DEFAULTS["spacing"], *,
                 "friction_angle_deg"):
         if not hasattr(material, key):
             raise ValueError(f"material must be a hmsph.materials.Material, got {material!r}")
-    dx = _positive("spacing", spacing)
+    dx = checks.positive("spacing", spacing, "m")
     if modulus not in ("biaxial", "young"):
         raise ValueError(f"modulus must be 'biaxial' or 'young', got {modulus!r}")
-    s = _positive("mass_scaling", mass_scaling, "-")
-    if s < 1:
-        raise ValueError(f"mass_scaling must be >= 1, got {mass_scaling!r}")
-    safety = _positive("timestep_safety", timestep_safety, "-")
-    if safety > 1:
-        raise ValueError(f"timestep_safety must be in (0, 1], got {timestep_safety!r}")
-    phi_r = material.friction_angle_deg if residual_friction_angle_deg is None \
-        else float(residual_friction_angle_deg)
-    if not 0 <= phi_r < 90:
-        raise ValueError(f"residual_friction_angle_deg must be in [0, 90), got {phi_r!r}")
+    s = checks.in_range("mass_scaling", mass_scaling, 1, math.inf)
+    safety = checks.in_range("timestep_safety", timestep_safety, 0, 1, low_open=True, high_open=False)
+    phi_r = checks.in_range("residual_friction_angle_deg",
+                            material.friction_angle_deg if residual_friction_angle_deg is None
+                            else residual_friction_angle_deg, 0, 90, unit="deg")
 
     E, nu = float(material.young), float(material.poisson)
     sig_t, coh = float(material.tensile_strength), float(material.cohesion)

@@ -10,7 +10,8 @@ import sys
 import time
 from pathlib import Path
 
-from ._checks import _nonneg, _positive, _shrinkage
+from hmsph.framework import checks
+
 from .calibration import calibrate
 from .defaults import DEFAULTS
 from .drying import crack_maps, crack_state, shrink, summary
@@ -69,28 +70,22 @@ def parse_options(argv=None, defaults: dict | None = None) -> dict:
         "shrink_every": DEFAULTS["shrink_every"],
     }
     for name in ("thickness", "spacing", "length", "width"):
-        v = getattr(ns, name)
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"--{name} must be a positive length in mm, got {v!r}")
+        checks.positive(f"--{name}", getattr(ns, name), "mm")
     for name in ("thickness", "width", "length"):
         if ns.spacing > getattr(ns, name) * (1 + 1e-12):
             raise ValueError(f"--spacing {ns.spacing:g} mm is larger than --{name} "
                              f"{getattr(ns, name):g} mm: the bar needs at least one "
                              f"particle across its {name}")
-    _shrinkage(ns.shrinkage)
-    _positive("--duration", ns.duration, "s")
-    _nonneg("--hold", ns.hold, "s")
-    if not 0 <= ns.damping < 1:
-        raise ValueError(f"--damping must be in [0, 1), got {ns.damping!r}")
-    if not 0 <= ns.scatter <= 1:
-        raise ValueError(f"--scatter must be in [0, 1], got {ns.scatter!r}")
-    if not (math.isfinite(ns.density_scale) and ns.density_scale >= 1):
-        raise ValueError(f"--density-scale must be >= 1, got {ns.density_scale!r}")
-    if not 0 < ns.timestep_safety <= 1:
-        raise ValueError(f"--timestep-safety must be in (0, 1], got {ns.timestep_safety!r}")
-    if ns.threads is not None and ns.threads < 1:
-        raise ValueError(f"--threads must be >= 1, got {ns.threads!r}")
-    _positive("--progress-period", ns.progress_period, "s")
+    checks.shrinkage("--shrinkage", ns.shrinkage)
+    checks.positive("--duration", ns.duration, "s")
+    checks.non_negative("--hold", ns.hold, "s")
+    checks.in_range("--damping", ns.damping, 0, 1)
+    checks.in_range("--scatter", ns.scatter, 0, 1, high_open=False)
+    checks.in_range("--density-scale", ns.density_scale, 1, math.inf)
+    checks.in_range("--timestep-safety", ns.timestep_safety, 0, 1, low_open=True, high_open=False)
+    if ns.threads is not None:
+        checks.integer("--threads", ns.threads, 1)
+    checks.positive("--progress-period", ns.progress_period, "s")
     from hmsph import materials
     try:
         materials.werribee_clay(ns.gwc)

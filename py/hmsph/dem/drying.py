@@ -9,7 +9,8 @@ import time
 
 import numpy as np
 
-from ._checks import _nonneg, _positive, _shrinkage
+from hmsph.framework import checks
+
 from .defaults import DEFAULTS
 from .scene import DemScene, _yade
 
@@ -115,12 +116,11 @@ def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
     O, utils, w = _yade()
     if not isinstance(scene, DemScene):
         raise ValueError(f"scene must be a DemScene (from build_bar), got {type(scene).__name__}")
-    shrinkage = _shrinkage(shrinkage)
-    duration = _positive("duration", duration, "s")
-    hold = _nonneg("hold", hold, "s")
-    if isinstance(every, bool) or not isinstance(every, int) or every < 1:
-        raise ValueError(f"every must be a positive integer, got {every!r}")
-    period = _positive("progress_period", progress_period, "s")
+    shrinkage = checks.shrinkage("shrinkage", shrinkage)
+    duration = checks.positive("duration", duration, "s")
+    hold = checks.non_negative("hold", hold, "s")
+    every = checks.integer("every", every, 1)
+    period = checks.positive("progress_period", progress_period, "s")
     t_end = duration + hold
     dt = O.dt
     n_steps = int(math.ceil(t_end / dt - 1e-9))

@@ -8,7 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._checks import _nonneg, _positive
+from hmsph.framework import checks
+
 from .calibration import Calibration
 from .defaults import DEFAULTS
 
@@ -80,10 +81,10 @@ def bar_layout(thickness: float = DEFAULTS["thickness"], spacing: float = DEFAUL
             parameter).
     """
     from hmsph import samples
-    h = _positive("thickness", thickness)
-    dx = _positive("spacing", spacing)
-    L = _positive("length", length)
-    b = _positive("width", width)
+    h = checks.positive("thickness", thickness, "m")
+    dx = checks.positive("spacing", spacing, "m")
+    L = checks.positive("length", length, "m")
+    b = checks.positive("width", width, "m")
     for name, value in (("thickness", h), ("width", b), ("length", L)):
         if dx > value * (1 + 1e-12):
             raise ValueError(f"spacing={dx!r} m is larger than {name}={value!r} m: "
@@ -182,14 +183,10 @@ def _engines(w, damping, threads):
 
 def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
     O, utils, w = _yade()
-    scatter = _nonneg("scatter", scatter, "-")
-    if scatter > 1:
-        raise ValueError(f"scatter must be in [0, 1], got {scatter!r}")
-    damping = float(damping)
-    if not 0 <= damping < 1:
-        raise ValueError(f"damping must be in [0, 1), got {damping!r}")
-    if threads is not None and (int(threads) < 1):
-        raise ValueError(f"threads must be >= 1, got {threads!r}")
+    scatter = checks.in_range("scatter", scatter, 0, 1, high_open=False)
+    damping = checks.in_range("damping", damping, 0, 1)
+    if threads is not None:
+        checks.integer("threads", threads, 1)
     if abs(calib.spacing - layout.spacing) > 1e-12 * layout.spacing:
         raise ValueError(f"calib.spacing={calib.spacing!r} differs from layout.spacing="
                          f"{layout.spacing!r}")

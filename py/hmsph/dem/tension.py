@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from ._checks import _positive
+from hmsph.framework import checks
+
 from .calibration import Calibration, calibrate
 from .defaults import DEFAULTS
 from .scene import _yade, build_block
@@ -62,7 +63,7 @@ def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter:
     calib = calibrate() if calib is None else calib
     if not isinstance(calib, Calibration):
         raise ValueError(f"calib must be a Calibration, got {type(calib).__name__}")
-    ltf = _positive("load_time_factor", load_time_factor, "-")
+    ltf = checks.positive("load_time_factor", load_time_factor)
     scene = build_block(cells, calib, scatter=scatter, seed=seed, damping=damping)
     nx, ny, nz = scene.layout.grid
     if nx < 3:
