@@ -44,7 +44,6 @@ import json
 import math
 import os
 import platform
-import resource
 import shutil
 import subprocess
 import sys
@@ -52,6 +51,9 @@ import tempfile
 import time
 
 import numpy as np
+
+from hmsph.framework.memory import peak_rss_kb
+from hmsph.framework.progress import say
 
 # ------------------------------------------------------------------ options
 
@@ -427,7 +429,7 @@ def run_model(spec, args, log):
         "bytes_per_interaction_total": (rss_intr - rss_bodies) * 1024 / n_tot1,
         "interactions_at_first_step": {"real": n_real1, "total": n_tot1},
         "peak_scene_kB": peak_scene, "peak_scene_increase_kB": peak_scene - rss0,
-        "peak_process_kB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+        "peak_process_kB": peak_rss_kb(),
         "first_step_s": t_first, "build_s": t_build,
         "foreign_load_cores": best["foreign_load"], "loadavg_before": best["load_before"],
         "loadavg_after": best["load_after"], "self_cpu_s": best["self_cpu"],
@@ -522,7 +524,7 @@ def session(args, log):
             log(f"SPH/{name} (verletDist {r['info']['verletDist']}) cost per real interaction: {q:.2f}; memory per real "
                 f"interaction {results['sph']['bytes_per_interaction_real']:.0f} B vs {r['bytes_per_interaction_real']:.0f} B")
     return {"particles": args.particles, "threads": O.numThreads, "results": results, "ratio_sph_dem_per_real": ratio,
-            "peak_process_kB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+            "peak_process_kB": peak_rss_kb(),
             "yade": getattr(yade.config, "version", "?"), "omp_num_threads_env": os.environ.get("OMP_NUM_THREADS"),
             "plugin": plugin_info()}
 
@@ -568,7 +570,7 @@ def main(argv):
     args = parse_args(argv)
 
     def log(msg):
-        print("[bench] " + msg, flush=True)
+        say("[bench] " + msg)
 
     doc = {"benchmark": "SPH pair vs DEM contact (issue 4)", "date": datetime.datetime.now().isoformat(timespec="seconds"),
            "machine": machine(), "command": " ".join(["yade", "-x", "bench_sph_vs_dem.py"] + argv),

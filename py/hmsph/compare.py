@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import checks
+from hmsph.framework import checks, memory
 
 __all__ = [
     "MODELS",
@@ -335,7 +335,7 @@ def run_child(model: str, opts: dict, *, yade=None, echo=print) -> ModelResult:
             p.returncode = os.waitstatus_to_exitcode(status)
     res.process_wall_time_s = time.time() - t0
     res.process_cpu_time_s = usage.ru_utime + usage.ru_stime
-    res.process_peak_memory_mb = usage.ru_maxrss / 1024.0
+    res.process_peak_memory_mb = memory.rusage_peak_mb(usage)
     res.load_average = [load0, os.getloadavg()[0]]
     res.exit_status = p.returncode
     if timed_out.is_set():

@@ -32,7 +32,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import resource
 import sys
 import time
 from dataclasses import dataclass, field
@@ -40,7 +39,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import checks
+from hmsph.framework import callbacks, checks
+from hmsph.framework.memory import peak_memory_mb
+from hmsph.framework.progress import Clock, eta_s, say
 
 __all__ = [
     "DEFAULTS",
@@ -231,16 +232,6 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
 
 # ---------------------------------------------------------------------- the run
 
-def say(line: str) -> None:
-    """The default progress sink: print and flush (progress shows in a log file too)."""
-    print(line, flush=True)
-
-
-def peak_memory_mb() -> float:
-    """Peak resident memory of this process [MB] (ru_maxrss / 1024)."""
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-
-
 class Controller:
     """Called every iteration by a PyRunner: records the shrinkage at the first crack
     and a history (about every 1 % of the run), prints the progress line every
@@ -252,12 +243,10 @@ class Controller:
         self.O = O
         self.run = run_
         self.progress = progress
-        self.period = float(progress_period)
+        self.clock = Clock(progress_period)
         self.background = background
         self.t0 = O.time
         self.it0 = O.iter
-        self.wall0 = time.time()
-        self.last_print = self.wall0
         self.first_crack = None
         self.first_crack_time = None
         self.first_full = None
@@ -279,9 +268,8 @@ class Controller:
     def line(self) -> str:
         O, st, s = self.O, self.run.stress, self.run.setup
         t = O.time - self.t0
-        wall = time.time() - self.wall0
-        frac = min(t / s.t_end, 1.0) if s.t_end > 0 else 1.0
-        eta = wall * (1 - frac) / frac if frac > 0 else float("nan")
+        wall = self.clock.wall_s()
+        eta = eta_s(wall, t / s.t_end if s.t_end > 0 else 1.0)
         return (f"iter {O.iter:7d}  t {t:.4f}/{s.t_end:.4g} s  shrinkage {self.shrinkage():+.5f}"
                 f"/{s.shrinkage_top:+.4f}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
                 f"full fractures {st.nFullyFractured:6d}  wall {wall:7.1f} s  ETA {eta:6.1f} s")
@@ -305,8 +293,7 @@ class Controller:
             self.record()
             self.next_record += s.t_end / 100.0
         now = time.time()
-        if self.progress is not None and now - self.last_print >= self.period:
-            self.last_print = now
+        if self.progress is not None and self.clock.due(now):
             self.progress(self.line())
         if t >= s.t_end and self.applied >= 1.0:
             self.done = True
@@ -326,15 +313,6 @@ class Controller:
                 except Exception as e:  # noqa: BLE001 - report, do not kill the session
                     self.error = e
                     print(f"hmsph: writing the outputs failed: {e}", file=sys.stderr)
-
-
-_ACTIVE = None
-
-
-def _tick():
-    """Entry point of the controller's PyRunner."""
-    if _ACTIVE is not None:
-        _ACTIVE()
 
 
 @dataclass
@@ -369,7 +347,6 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     (``hmsph.scene``), the engines (collider, SPH interaction loop, SphStressEngine,
     SphShrinkageEngine, SphTimeStepper, SphVtkRecorder, the controller's PyRunner,
     NewtonIntegrator), the OpenMP threads of the engines."""
-    global _ACTIVE
     import hmsph.scene as hs
     O, w = _yade()
     o = setup.opts
@@ -391,8 +368,7 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     out.mkdir(parents=True, exist_ok=True)
     recorder = w.SphVtkRecorder(fileName=str(out / "sph-"), iterPeriod=setup.vtk_every,
                                 label="sphVtk")
-    runner = w.PyRunner(command="__import__('hmsph.runs', fromlist=['_tick'])._tick()",
-                        iterPeriod=1, label="sphRunControl")
+    runner = w.PyRunner(iterPeriod=1, label="sphRunControl")
     O.engines = hs.engines(damping=o["damping"], shrinkage=shrink, courant=o["courant"],
                            extra=[recorder, runner])
     available = int(O.numThreads)
@@ -409,7 +385,7 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
             build_time_s=time.time() - t0)
     r.plugin = _plugin_info()  # read now: the library YADE loaded at start-up
     r.controller = Controller(r, progress, o["progress_period"], background)
-    _ACTIVE = r.controller
+    runner.command = callbacks.register("sphRunControl", r.controller)
     return r
 
 
@@ -419,7 +395,7 @@ def start(r: Run, *, background=False):
     Returns the summary (blocking) or the :class:`Run` (background)."""
     O, _ = _yade()
     r.controller.background = background
-    r.controller.wall0 = r.controller.last_print = time.time()
+    r.controller.clock.restart()
     if background:
         O.run()
         return r
@@ -546,7 +522,7 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
     m, m0 = s.material, s.base_material
     steps = int((O.iter if c.end_iter is None else c.end_iter) - c.it0)
     sim = float((O.time if c.end_time is None else c.end_time) - c.t0)
-    wall = float((c.wall_end or time.time()) - c.wall0)
+    wall = float((c.wall_end or time.time()) - c.clock.wall0)
     sample = s.sample.summary()
     sample.update({"footprint_m": [float(v) for v in s.sample.footprint],
                    "base": "three layers of fixed virtual particles, three spacings beyond the footprint",

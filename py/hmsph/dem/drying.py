@@ -4,12 +4,13 @@ state, crack maps and summary."""
 from __future__ import annotations
 
 import math
-import resource
 import time
 
 import numpy as np
 
-from hmsph.framework import checks
+from hmsph.framework import callbacks, checks
+from hmsph.framework.memory import peak_memory_mb
+from hmsph.framework.progress import Clock, eta_s, say
 
 from .defaults import DEFAULTS
 from .scene import DemScene, _yade
@@ -35,9 +36,7 @@ class _Shrinkage:
         self.top_ids = [int(i) for i in scene.ids[scene.layout.layer == nz - 1]]
         self.history = []
         self.progress = progress
-        self.period = progress_period
-        self.wall0 = time.time()
-        self.last_print = self.wall0
+        self.clock = Clock(progress_period)
         self.next_record = 0.0
 
     def eps_at(self, t):
@@ -46,9 +45,8 @@ class _Shrinkage:
     def line(self):
         O = self.O
         t = O.time - self.t0
-        wall = time.time() - self.wall0
-        frac = t / self.t_end if self.t_end > 0 else 1.0
-        eta = wall * (1 - frac) / frac if frac > 0 else float("nan")
+        wall = self.clock.wall_s()
+        eta = eta_s(wall, t / self.t_end if self.t_end > 0 else 1.0)
         return (f"iter {O.iter:7d}  t {t:8.4f}/{self.t_end:.4f} s  shrinkage {self.eps:+.5f}"
                 f"/{self.shrinkage:+.5f}  broken bonds {self.scene.broken_bonds():6d}  "
                 f"wall {wall:7.1f} s  ETA {eta:6.1f} s")
@@ -77,23 +75,13 @@ class _Shrinkage:
         if t >= self.next_record:
             self.history.append([float(t), float(self.eps), int(nb)])
             self.next_record += self.t_end / 100.0
-        if self.progress is not None and time.time() - self.last_print >= self.period:
-            self.last_print = time.time()
+        if self.progress is not None and self.clock.due():
             self.progress(self.line())
-
-
-_ACTIVE = None
-
-
-def _tick():
-    """Entry point of the shrinkage PyRunner (its command calls this)."""
-    if _ACTIVE is not None:
-        _ACTIVE()
 
 
 def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
            duration: float = DEFAULTS["duration"], *, hold: float = 0.0,
-           every: int = DEFAULTS["shrink_every"], progress=print,
+           every: int = DEFAULTS["shrink_every"], progress=say,
            progress_period: float = DEFAULTS["progress_period"]) -> dict:
     """Dry the bar: ramp the volumetric shrinkage linearly from 0 to ``shrinkage`` over
     ``duration`` seconds (then hold it ``hold`` seconds), by shrinking the free spheres'
@@ -112,7 +100,6 @@ def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
     within 20 ``every`` steps), final_shrinkage, broken_bonds, tensile_breaks,
     shear_breaks, history ([t, shrinkage, broken bonds] about every 1 % of the run).
     """
-    global _ACTIVE
     O, utils, w = _yade()
     if not isinstance(scene, DemScene):
         raise ValueError(f"scene must be a DemScene (from build_bar), got {type(scene).__name__}")
@@ -125,19 +112,18 @@ def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
     dt = O.dt
     n_steps = int(math.ceil(t_end / dt - 1e-9))
     ctl = _Shrinkage(scene, shrinkage, duration, t_end, progress, period)
-    runner = w.PyRunner(command="__import__('hmsph.dem', fromlist=['_tick'])._tick()",
-                        iterPeriod=int(every), label="demShrinkage")
+    runner = w.PyRunner(command=callbacks.register("demShrinkage", ctl), iterPeriod=int(every),
+                        label="demShrinkage")
     # Before the NewtonIntegrator: radii change between force evaluations.
     engines = list(O.engines)
     engines.insert(len(engines) - 1, runner)
     O.engines = engines
-    _ACTIVE = ctl
     it0 = O.iter
     wall0 = time.time()
     try:
         O.run(n_steps, True)
     finally:
-        _ACTIVE = None
+        callbacks.unregister("demShrinkage")
         O.engines = [e for e in O.engines if getattr(e, "label", "") != "demShrinkage"]
     wall = time.time() - wall0
     # The last update may lag by < every steps: the final state is the ramp's end.
@@ -202,11 +188,6 @@ def crack_maps(scene: DemScene, state: dict | None = None):
     st = crack_state(scene) if state is None else state
     return analysis.crack_maps(st["ref_positions"], st["cracked"], value=st["damage"],
                                spacing=scene.layout.spacing, footprint=scene.layout.footprint)
-
-
-def peak_memory_mb() -> float:
-    """Peak resident memory of this process [MB] (ru_maxrss / 1024)."""
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None = None,

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from hmsph.framework import checks
+from hmsph.framework import callbacks, checks
 
 from .calibration import Calibration, calibrate
 from .defaults import DEFAULTS
@@ -34,14 +34,6 @@ class _TensionProbe:
         self.curve.append((strain, sig))
 
 
-_PROBE = None
-
-
-def _probe_tick():
-    if _PROBE is not None:
-        _PROBE()
-
-
 def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter: float = 0.0,
                  seed: int = 1, damping: float = DEFAULTS["damping"],
                  load_time_factor: float = 100.0) -> dict:
@@ -58,7 +50,6 @@ def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter:
     peak_strain, expected_strain (sigma_t / E_lat), modulus_pa (secant at half the
     peak), lattice_modulus_pa, broken_bonds, time_steps, cells, scatter.
     """
-    global _PROBE
     O, utils, w = _yade()
     calib = calibrate() if calib is None else calib
     if not isinstance(calib, Calibration):
@@ -85,18 +76,16 @@ def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter:
         b.state.blockedDOFs = "xyzXYZ"
         b.state.vel = (v, 0, 0)
     probe = _TensionProbe(right, ny * nz * dx * dx, v, length)
-    runner = w.PyRunner(command="__import__('hmsph.dem', fromlist=['_probe_tick'])._probe_tick()",
-                        iterPeriod=1, label="demProbe")
+    runner = w.PyRunner(command=callbacks.register("demProbe", probe), iterPeriod=1, label="demProbe")
     engines = list(O.engines)
     engines.insert(len(engines) - 1, runner)
     O.engines = engines
     n_steps = int(math.ceil(2.0 * t_break / O.dt))
     it0 = O.iter
-    _PROBE = probe
     try:
         O.run(n_steps, True)
     finally:
-        _PROBE = None
+        callbacks.unregister("demProbe")
         O.engines = [e for e in O.engines if getattr(e, "label", "") != "demProbe"]
     sig_t = calib.tensile_strength
     curve = np.asarray(probe.curve) if probe.curve else np.zeros((0, 2))

@@ -4,5 +4,11 @@
 
 One module, one job:
 
-- :mod:`~hmsph.framework.checks` -- option checks (ValueError naming the option).
+- :mod:`~hmsph.framework.checks` -- option checks (ValueError naming the option);
+- :mod:`~hmsph.framework.progress` -- flushed progress lines, time left, their period;
+- :mod:`~hmsph.framework.memory` -- peak memory of this process or of a child;
+- :mod:`~hmsph.framework.callbacks` -- the callables YADE's PyRunner engines call, by
+  name.
+
+None of them imports YADE when loaded.
 """
