@@ -23,33 +23,4 @@ if os.path.isdir(os.path.join(_py, "hmsph")) and _py not in sys.path:
 from hmsph import dem  # noqa: E402
 
 
-def _threads_or_restart(opts):
-    """YADE fixes its OpenMP thread count at start-up (``yade -jN``): fewer threads
-    than that are set per engine; more need a restart of YADE with -jN."""
-    n = opts.get("threads")
-    if not n:
-        return
-    from yade import O
-    if n <= O.numThreads:
-        return
-    argv = list(getattr(sys, "orig_argv", []))
-    if os.environ.get("HMSPH_DEM_RESTARTED") or len(argv) < 2 or not argv[1].endswith("yade"):
-        print(f"warning: --threads {n} but YADE runs with {O.numThreads} thread(s); "
-              f"start it as `yade -j{n} ...`", flush=True)
-        return
-    print(f"restarting YADE with -j{n} (--threads {n})", flush=True)
-    os.environ["HMSPH_DEM_RESTARTED"] = "1"
-    os.execv(argv[0], argv[:2] + [f"-j{n}"] + argv[2:])
-
-
-def _main():
-    try:
-        opts = dem.parse_options(sys.argv[1:], defaults=dem.table_defaults())
-    except ValueError as e:
-        print(f"dem_werribee.py: error: {e}", file=sys.stderr, flush=True)
-        raise SystemExit(2)
-    _threads_or_restart(opts)
-    return dem.run(opts, progress=lambda line: print(line, flush=True))
-
-
-dem_summary = _main()
+dem_summary = dem.main(sys.argv[1:])

@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import checks, memory
+from hmsph.framework import checks, memory, threads
 
 __all__ = [
     "MODELS",
@@ -260,7 +260,7 @@ class ModelResult:
 
 def _child_env() -> dict:
     env = dict(os.environ)
-    for k in ("YADE_BATCH", "HMSPH_THREADS_RESTART", "HMSPH_DEM_RESTARTED"):
+    for k in ("YADE_BATCH", threads.RESTART_ENV):
         env.pop(k, None)
     env["PYTHONUNBUFFERED"] = "1"
     return env

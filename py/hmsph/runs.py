@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import callbacks, checks
+from hmsph.framework import callbacks, checks, threads
 from hmsph.framework.memory import peak_memory_mb
 from hmsph.framework.progress import Clock, eta_s, say
 
@@ -739,39 +739,6 @@ def _interactive() -> bool:
     return opts is not None and not getattr(opts, "exitAfter", True) and not os.environ.get("YADE_BATCH")
 
 
-def _restart_with_threads(n: int) -> None:
-    """Replace this YADE process by ``yade -jN <same arguments>`` (only a top-level
-    ``yade script.py`` run, once)."""
-    argv = getattr(sys, "yade_argv", None)
-    if not argv or os.environ.get("HMSPH_THREADS_RESTART") or os.environ.get("YADE_BATCH"):
-        return
-    try:
-        import yade.runtime as rt
-        script = rt.opts.script
-        at = argv.index(script)
-    except (ImportError, AttributeError, ValueError):
-        return
-    new = [sys.executable, argv[0]] + argv[1:at] + [f"-j{n}"] + argv[at:]
-    os.environ["HMSPH_THREADS_RESTART"] = "1"
-    print(f"hmsph: restarting YADE with -j{n} (--threads {n})", file=sys.stderr, flush=True)
-    sys.stdout.flush()
-    os.execv(sys.executable, new)
-
-
-def _requested_threads(opts) -> int | None:
-    if opts.get("threads") is not None:
-        return int(opts["threads"])
-    try:
-        import yade.runtime as rt
-        if getattr(rt.opts, "threads", None) or getattr(rt.opts, "cores", None):
-            return None  # yade -jN / --cores given: use it
-    except (ImportError, AttributeError):
-        return None
-    if os.environ.get("YADE_BATCH"):
-        return None
-    return min(2, os.cpu_count() or 1)
-
-
 def main(kind: str, argv=None):
     """The command line of the scripts: options (yade-batch table, then argv), checks
     (a one-line error and exit status 2 on bad input), then the run: blocking under
@@ -788,10 +755,8 @@ def main(kind: str, argv=None):
             msg += " (the command line takes lengths in mm)"
         print(f"{prog}: error: {msg}", file=sys.stderr)
         sys.exit(2)
-    from yade import O
-    want = _requested_threads(opts)
-    if want is not None and want > O.numThreads:
-        _restart_with_threads(want)
+    # more threads than YADE has: restart it with -jN (2 by default, when yade got no -j)
+    threads.ensure(threads.requested(opts["threads"], default=min(2, os.cpu_count() or 1)))
     background = _interactive()
     print(setup.describe(), flush=True)
     r = build(setup, background=background)

@@ -10,7 +10,8 @@ import sys
 import time
 from pathlib import Path
 
-from hmsph.framework import checks
+from hmsph.framework import checks, threads
+from hmsph.framework.progress import say
 
 from .calibration import calibrate
 from .defaults import DEFAULTS
@@ -133,7 +134,7 @@ def _table_columns() -> set:
     return {kv.split("=", 1)[0] for kv in params.split(",") if "=" in kv}
 
 
-def run(opts: dict, *, progress=print) -> dict:
+def run(opts: dict, *, progress=say) -> dict:
     """The whole DEM run: layout, calibration, scene, drying, crack maps, outputs.
 
     ``opts`` as returned by :func:`parse_options` (SI units). Resets the current
@@ -198,8 +199,18 @@ def run(opts: dict, *, progress=print) -> dict:
 
 
 def main(argv=None) -> dict:
-    """Command-line entry: parse (with yade-batch table defaults), run, return the
-    summary. ``argv`` defaults to sys.argv[1:]."""
+    """The command line of ``scripts/dem_werribee.py``: options (yade-batch table
+    defaults, then ``argv``, default sys.argv[1:]), checks (a one-line error and exit
+    status 2 on bad input), YADE restarted with -jN when ``--threads`` asks for more
+    threads than it has, then the run; returns the summary."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    opts = parse_options(argv, defaults=table_defaults())
+    try:
+        opts = parse_options(argv, defaults=table_defaults())
+    except ValueError as e:
+        print(f"dem_werribee.py: error: {e}", file=sys.stderr, flush=True)
+        raise SystemExit(2)
+    if not threads.ensure(threads.requested(opts["threads"])):
+        from yade import O
+        print(f"warning: --threads {opts['threads']} but YADE runs with {O.numThreads} thread(s); "
+              f"start it as `yade -j{opts['threads']} ...`", flush=True)
     return run(opts)

@@ -8,7 +8,9 @@ One module, one job:
 - :mod:`~hmsph.framework.progress` -- flushed progress lines, time left, their period;
 - :mod:`~hmsph.framework.memory` -- peak memory of this process or of a child;
 - :mod:`~hmsph.framework.callbacks` -- the callables YADE's PyRunner engines call, by
-  name.
+  name;
+- :mod:`~hmsph.framework.threads` -- the threads a run asks for, YADE restarted once
+  with -jN for them.
 
 None of them imports YADE when loaded.
 """
