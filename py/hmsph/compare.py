@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import checks, memory, threads
+from hmsph.framework import checks, memory, outputs, threads
 
 __all__ = [
     "MODELS",
@@ -158,9 +158,7 @@ def parse_options(argv=None) -> dict:
     o["from_outputs"] = [str(Path(p)) for p in ns.from_outputs] if ns.from_outputs else None
     o["yade"] = ns.yade
     o["timeout"] = ns.timeout
-    if ns.out is None:
-        ns.out = str(Path("out") / f"compare-h{ns.thickness:g}-dx{ns.spacing:g}")
-    o["out"] = str(Path(ns.out))
+    o["out"] = str(Path(ns.out)) if ns.out is not None else outputs.run_folder("compare", o["thickness"], o["spacing"])
     return o
 
 
@@ -285,8 +283,7 @@ def run_child(model: str, opts: dict, *, yade=None, echo=print) -> ModelResult:
     as a whole after ``opts["timeout"]`` seconds). Wall time and peak memory
     (ru_maxrss of the child, from wait4), CPU time and the machine's load average at
     the start and the end are measured here."""
-    out = Path(opts["out"]).resolve()
-    out.mkdir(parents=True, exist_ok=True)
+    out = outputs.make(Path(opts["out"]).resolve())
     res = ModelResult(model=model, out=out / _SUBDIR[model])
     cmd = (yade_command(opts.get("yade")) if yade is None else list(yade)) + [
         f"-j{int(opts['threads'])}", "-n", "-x", str(_scripts_dir() / _SCRIPTS[model])
@@ -615,8 +612,7 @@ def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
     """Write comparison.md, comparison.json and comparison.png to ``opts["out"]``;
     returns the JSON document."""
     from hmsph import analysis, plots
-    out = Path(opts["out"])
-    out.mkdir(parents=True, exist_ok=True)
+    out = outputs.make(opts["out"])
     rows = table_rows(results, live=live)
     md = markdown(rows, results, opts, live=live)
     (out / "comparison.md").write_text(md)

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import callbacks, checks, threads
+from hmsph.framework import batch, callbacks, checks, outputs, threads
 from hmsph.framework.memory import peak_memory_mb
 from hmsph.framework.progress import Clock, eta_s, say
 
@@ -161,19 +161,10 @@ class Setup:
                 f"dt ~{self.dt_estimate:.3e} s, ~{self.steps_estimate} steps")
 
 
-#: The yade-batch line's description (set by :func:`table_defaults`), appended to the
-#: default output folder so that the lines of a batch do not overwrite each other.
-_BATCH_DESCRIPTION = ""
-
-
 def default_out(kind: str, opts: dict) -> str:
     """``out/werribee-h<h>-dx<dx>`` or ``out/disc-h<h>-dx<dx>`` (mm); under yade-batch
-    the batch's description is appended."""
-    name = "werribee" if kind == "bar" else "disc"
-    tag = f"{name}-h{opts['thickness']*1e3:g}-dx{opts['spacing']*1e3:g}"
-    if _BATCH_DESCRIPTION:
-        tag += "-" + _BATCH_DESCRIPTION
-    return str(Path("out") / tag)
+    the line's description is appended (:func:`hmsph.framework.outputs.run_folder`)."""
+    return outputs.run_folder("werribee" if kind == "bar" else "disc", opts["thickness"], opts["spacing"])
 
 
 def prepare(kind: str, opts: dict | None = None) -> Setup:
@@ -364,8 +355,7 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
                                       duration=o["duration"], label="sphShrinkage")
         if not setup.z_top > setup.z_bottom:  # one layer: uniform at the top value
             shrink.mode, shrink.finalShrinkage = "uniform", setup.shrinkage_top
-    out = setup.out
-    out.mkdir(parents=True, exist_ok=True)
+    out = outputs.make(setup.out)
     recorder = w.SphVtkRecorder(fileName=str(out / "sph-"), iterPeriod=setup.vtk_every,
                                 label="sphVtk")
     runner = w.PyRunner(iterPeriod=1, label="sphRunControl")
@@ -704,29 +694,7 @@ def table_defaults(kind: str) -> dict:
     Under yade-batch (YADE_BATCH set) the table line is read with
     ``utils.readParamsFromTable``; its columns may be any option name with dashes as
     underscores (lengths in mm, as on the command line). Returns {} outside a batch."""
-    global _BATCH_DESCRIPTION
-    try:
-        from yade import params, utils
-    except ImportError:
-        return {}
-    if os.environ.get("YADE_BATCH") and not hasattr(params, "table"):
-        base = {k: (v * 1e3 if k in _LENGTHS else v) for k, v in DEFAULTS[kind].items() if v is not None}
-        utils.readParamsFromTable(noTableOk=True, unknownOk=True, **base)
-    table = getattr(params, "table", None)
-    if table is None:
-        return {}
-    out = {}
-    for key in DEFAULTS[kind]:
-        if hasattr(table, key):
-            v = getattr(table, key)
-            out[key] = v * 1e-3 if key in _LENGTHS and v is not None else v
-    if os.environ.get("YADE_BATCH"):
-        try:
-            from yade import O
-            _BATCH_DESCRIPTION = str(O.tags["description"] or "")
-        except Exception:  # noqa: BLE001 - no description: the plain default folder
-            _BATCH_DESCRIPTION = ""
-    return out
+    return batch.table_defaults(DEFAULTS[kind], _LENGTHS, unknown_ok=True)
 
 
 def _interactive() -> bool:

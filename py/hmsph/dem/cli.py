@@ -5,18 +5,19 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
 import time
-from pathlib import Path
 
-from hmsph.framework import checks, threads
+from hmsph.framework import batch, checks, outputs, threads
 from hmsph.framework.progress import say
 
 from .calibration import calibrate
 from .defaults import DEFAULTS
 from .drying import crack_maps, crack_state, shrink, summary
 from .scene import _yade, bar_layout, build_bar
+
+#: The options given in mm on the command line (and in a yade-batch table).
+_LENGTHS = ("thickness", "spacing", "length", "width")
 
 
 def argument_parser(defaults: dict | None = None) -> argparse.ArgumentParser:
@@ -70,7 +71,7 @@ def parse_options(argv=None, defaults: dict | None = None) -> dict:
         "out": ns.out, "vtk": ns.vtk, "progress_period": ns.progress_period,
         "shrink_every": DEFAULTS["shrink_every"],
     }
-    for name in ("thickness", "spacing", "length", "width"):
+    for name in _LENGTHS:
         checks.positive(f"--{name}", getattr(ns, name), "mm")
     for name in ("thickness", "width", "length"):
         if ns.spacing > getattr(ns, name) * (1 + 1e-12):
@@ -100,38 +101,13 @@ def table_defaults() -> dict:
 
     Under yade-batch (YADE_BATCH set) the table line is read with
     ``utils.readParamsFromTable``; its columns may be any option name with dashes as
-    underscores (lengths in mm, as on the command line). Returns {} outside a batch."""
-    try:
-        from yade import params, utils
-    except ImportError:
-        return {}
-    if os.environ.get("YADE_BATCH") and not hasattr(params, "table"):
-        mm = {k: DEFAULTS[k] * 1e3 for k in ("thickness", "spacing", "length", "width")}
-        base = {k: v for k, v in DEFAULTS.items() if v is not None}
-        base.update(mm)
-        utils.readParamsFromTable(noTableOk=True, **base)
-    table = getattr(params, "table", None)
-    if table is None:
-        return {}
-    out = {}
-    for key in DEFAULTS:
-        if hasattr(table, key):
-            v = getattr(table, key)
-            out[key] = v * 1e-3 if key in ("thickness", "spacing", "length", "width") else v
-    if os.environ.get("YADE_BATCH") and "out" not in _table_columns():
-        # one folder per table line, so that the jobs of a batch do not overwrite
-        from yade import O
-        desc = str(O.tags["description"]) if "description" in O.tags.keys() else "job"
-        safe = "".join(c if c.isalnum() or c in "-_.=," else "_" for c in desc)
-        out["out"] = str(Path(DEFAULTS["out"]) / safe)
+    underscores (lengths in mm, as on the command line). A table without an ``out``
+    column writes each line to ``out/dem_werribee-<description>``
+    (:func:`hmsph.framework.outputs.batch_folder`). Returns {} outside a batch."""
+    out = batch.table_defaults(DEFAULTS, _LENGTHS, unknown_ok=False)
+    if batch.in_batch() and "out" not in batch.table_columns():
+        out["out"] = outputs.batch_folder(DEFAULTS["out"])
     return out
-
-
-def _table_columns() -> set:
-    """Column names of the yade-batch table line (empty outside a batch)."""
-    from yade import O
-    params = str(O.tags["params"]) if "params" in O.tags.keys() else ""
-    return {kv.split("=", 1)[0] for kv in params.split(",") if "=" in kv}
 
 
 def run(opts: dict, *, progress=say) -> dict:
@@ -149,8 +125,7 @@ def run(opts: dict, *, progress=say) -> dict:
     mat = materials.werribee_clay(o["gwc"])
     calib = calibrate(mat, o["spacing"], modulus=o["modulus"], mass_scaling=o["density_scale"],
                       timestep_safety=o["timestep_safety"])
-    out = Path(o["out"])
-    out.mkdir(parents=True, exist_ok=True)
+    out = outputs.make(o["out"])
     O.reset()
     t_build = time.time()
     scene = build_bar(layout, calib, scatter=o["scatter"], seed=o["seed"], damping=o["damping"],

@@ -10,7 +10,11 @@ One module, one job:
 - :mod:`~hmsph.framework.callbacks` -- the callables YADE's PyRunner engines call, by
   name;
 - :mod:`~hmsph.framework.threads` -- the threads a run asks for, YADE restarted once
-  with -jN for them.
+  with -jN for them;
+- :mod:`~hmsph.framework.batch` -- yade-batch jobs: the table line as option defaults,
+  the line's description;
+- :mod:`~hmsph.framework.outputs` -- output folders: default names, one batch-folder
+  policy.
 
 None of them imports YADE when loaded.
 """

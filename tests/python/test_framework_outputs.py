@@ -1,0 +1,73 @@
+"""hmsph.framework.outputs and .batch without YADE: the default folders and the one
+batch-folder policy (a fake yade module holds the job's tags)."""
+import sys
+import types
+from pathlib import Path
+
+import pytest
+
+from hmsph import runs
+from hmsph.framework import batch, outputs
+
+
+class Tags(dict):
+    def keys(self):
+        return list(super().keys())
+
+
+@pytest.fixture
+def job(monkeypatch):
+    """A yade-batch job whose table line has these tags."""
+    def make(**tags):
+        yade = types.ModuleType("yade")
+        yade.O = types.SimpleNamespace(tags=Tags(tags))
+        monkeypatch.setitem(sys.modules, "yade", yade)
+        monkeypatch.setenv("YADE_BATCH", "bars.table")
+    return make
+
+
+def test_outside_a_batch(monkeypatch):
+    monkeypatch.delenv("YADE_BATCH", raising=False)
+    assert not batch.in_batch()
+    assert batch.description() == "" and batch.table_columns() == set()
+    assert outputs.run_folder("werribee", 0.008, 0.002) == str(Path("out") / "werribee-h8-dx2")
+    assert outputs.run_folder("compare", 0.012, 0.0014) == str(Path("out") / "compare-h12-dx1.4")
+    assert outputs.batch_folder("out/dem_werribee") == "out/dem_werribee"
+
+
+def test_a_batch_line_gets_its_own_folder(job):
+    job(description="h8", params="thickness=8,spacing=2")
+    assert batch.description() == "h8"
+    assert batch.table_columns() == {"thickness", "spacing"}
+    assert outputs.run_folder("werribee", 0.008, 0.002) == str(Path("out") / "werribee-h8-dx2-h8")
+    assert outputs.batch_folder("out/dem_werribee") == "out/dem_werribee-h8"
+    # the SPH runs take their default folder from the same policy
+    assert runs.default_out("bar", {"thickness": 0.008, "spacing": 0.002}).endswith("werribee-h8-dx2-h8")
+
+
+def test_description_is_made_safe_for_a_folder(job):
+    job(description="thickness=8/spacing 2")
+    assert batch.description() == "thickness=8_spacing_2"
+    job()                                   # no description: the plain default folder
+    assert outputs.batch_folder("out/x") == "out/x"
+
+
+def test_make_creates_parents(tmp_path):
+    p = outputs.make(tmp_path / "a" / "b")
+    assert p.is_dir() and outputs.make(p) == p
+
+
+def test_table_defaults_in_si(job, monkeypatch):
+    job(description="h12", params="thickness=12,gwc=70")
+    yade = sys.modules["yade"]
+    read = []
+    yade.params = types.SimpleNamespace()
+    yade.utils = types.SimpleNamespace(readParamsFromTable=lambda **kw: read.append(kw) or setattr(
+        yade.params, "table", types.SimpleNamespace(**dict(kw, thickness=12.0, gwc=70.0))))
+    got = batch.table_defaults({"thickness": 0.008, "gwc": 80.0, "out": None}, ("thickness",))
+    # the table is read once, with the defaults in mm (None left out), any column allowed
+    assert read == [{"noTableOk": True, "unknownOk": True, "thickness": 8.0, "gwc": 80.0}]
+    assert got == {"thickness": pytest.approx(0.012), "gwc": 70.0}
+    monkeypatch.delenv("YADE_BATCH")
+    del yade.params.table
+    assert batch.table_defaults({"thickness": 0.008}, ("thickness",)) == {}
