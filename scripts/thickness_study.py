@@ -21,15 +21,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shlex
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
+
+from hmsph.framework import child  # noqa: E402
+from hmsph.framework.progress import say  # noqa: E402
 
 THICKNESS_CASES = ["bar-h8", "bar-h12", "bar-h16", "disc-h4", "disc-h8", "disc-h16"]
 SPACING_CASES = ["bar-h16-dx1.4", "bar-h16-dx1.0", "bar-h16-dx0.8"]
@@ -51,10 +51,11 @@ def parse_case(name: str, spacing_mm: float):
 
 
 def command(yade, kind, h, dx, out, threads, extra):
+    """The child run of one case: ``<yade> -n -x scripts/werribee.py|disc.py <options>``
+    (``yade``: a list, or a string split like a shell)."""
     script = ROOT / "scripts" / ("werribee.py" if kind == "bar" else "disc.py")
-    return (shlex.split(yade) + ["-n", "-x", str(script), "--thickness", f"{h:g}", "--spacing", f"{dx:g}",
-                                 "--out", str(out), "--threads", str(threads), "--progress-period", "60"]
-            + list(extra))
+    return child.script_command(yade, script, ["--thickness", f"{h:g}", "--spacing", f"{dx:g}", "--out", str(out),
+                                               "--threads", str(threads), "--progress-period", "60"] + list(extra))
 
 
 def row(case, kind, h, dx, summ):
@@ -205,8 +206,8 @@ def main(argv=None):
     p.add_argument("--cases", nargs="+", default=THICKNESS_CASES,
                    help=f"cases to run (default: {' '.join(THICKNESS_CASES)}; spacing study: {' '.join(SPACING_CASES)})")
     p.add_argument("--spacing", type=float, default=2.0, help="particle spacing of the thickness study [mm] (default 2)")
-    p.add_argument("--yade", default=os.environ.get("HMSPH_YADE", "yade"),
-                   help="YADE command (default $HMSPH_YADE or yade; from the build tree: build/yade-hmsph)")
+    p.add_argument("--yade", default=None,
+                   help="YADE command (default $HMSPH_YADE, else the build tree's yade-hmsph, else Debian's yade)")
     p.add_argument("--threads", type=int, default=2, help="threads of each run (default 2)")
     p.add_argument("--out", default="out/study", help="output folder (default out/study)")
     p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
@@ -222,21 +223,21 @@ def main(argv=None):
     except ValueError as e:
         p.error(str(e))
     rows, failed = [], []
+    yade = child.yade_command(a.yade)
     for case, kind, h, dx in cases:
         folder = out / case
-        cmd = command(a.yade, kind, h, dx, folder, a.threads, extra)
+        cmd = command(yade, kind, h, dx, folder, a.threads, extra)
         if a.dry_run:
             print(" ".join(shlex.quote(c) for c in cmd))
             continue
         if a.redo or not (folder / "summary.json").is_file():
-            print(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}", flush=True)
-            t0 = time.time()
-            res = subprocess.run(cmd)
-            if res.returncode != 0:
-                print(f"== {case} failed (exit status {res.returncode})", file=sys.stderr)
+            say(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}")
+            ran = child.run(cmd, on_line=say)
+            if ran.returncode != 0:
+                print(f"== {case} failed ({ran.reason})", file=sys.stderr)
                 failed.append(case)
                 continue
-            print(f"== {case} done in {time.time() - t0:.0f} s", flush=True)
+            say(f"== {case} done in {ran.wall_s:.0f} s")
         summ = json.loads((folder / "summary.json").read_text())
         rows.append(row(case, kind, h, dx, summ))
     if a.dry_run:

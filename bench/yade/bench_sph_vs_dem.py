@@ -44,7 +44,6 @@ import json
 import math
 import os
 import platform
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -52,6 +51,7 @@ import time
 
 import numpy as np
 
+from hmsph.framework import child
 from hmsph.framework.memory import peak_rss_kb
 from hmsph.framework.progress import say
 
@@ -82,7 +82,9 @@ def parse_args(argv):
     p.add_argument("--wait-idle", type=float, default=None,
                    help="before timing, wait (up to --wait-max s) until other processes use fewer cores than this")
     p.add_argument("--wait-max", type=float, default=600, help="longest wait of --wait-idle [s] (default 600)")
-    p.add_argument("--yade", default=None, help="YADE executable for driver mode (default: yade on PATH)")
+    p.add_argument("--yade", default=None,
+                   help="YADE command for driver mode (default: $HMSPH_YADE, else the build tree's yade-hmsph, "
+                        "else Debian's yade)")
     p.add_argument("--timing-stats", action="store_true", help="also print yade.timing.stats() of each model")
     p.add_argument("--perf-ctl", default=None,
                    help="control FIFO of `perf record --control fifo:CTL[,ACK] -D -1`: perf is enabled for the timed "
@@ -530,9 +532,11 @@ def session(args, log):
 
 
 def driver(args, argv, log):
-    exe = args.yade or shutil.which("yade") or "/usr/bin/yade"
+    """One child YADE per thread count (``yade -jT -n -x <this script> ...``, the yade of
+    hmsph.framework.child.yade_command), each doing both models; their results merged."""
+    yade = child.yade_command(args.yade)
     script = os.path.abspath(sys.argv[0])  # inside yade -x, __file__ is the yade launcher
-    child = []
+    child_args = []
     skip = False
     for a in argv:  # drop --threads X, --json X, --markdown X
         if skip:
@@ -543,23 +547,21 @@ def driver(args, argv, log):
             continue
         if a.startswith(("--threads=", "--json=", "--markdown=")):
             continue
-        child.append(a)
+        child_args.append(a)
     runs = []
     for t in args.threads:
         with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
             out = f.name
-        cmd = [exe, f"-j{t}", "-n", "-x", script] + child + ["--json", out]
+        cmd = child.script_command(yade, script, child_args + ["--json", out], threads=t)
         log("running: " + " ".join(cmd))
-        env = dict(os.environ, OMP_NUM_THREADS=str(t))
-        tail = []
-        with subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1) as p:
-            for line in p.stdout:
-                tail = (tail + [line])[-200:]
-                if line.startswith("[bench]"):
-                    log(f"  (j{t}) " + line[len("[bench] "):].rstrip())
-        if p.returncode != 0 or not os.path.getsize(out):
-            sys.stderr.write("".join(tail))
-            raise SystemExit(f"child with {t} threads failed (exit {p.returncode})")
+
+        def relay(line, t=t):
+            if line.startswith("[bench]"):
+                log(f"  (j{t}) " + line[len("[bench] "):].rstrip())
+        ran = child.run(cmd, env=child.child_env({"OMP_NUM_THREADS": str(t)}), on_line=relay, tail_lines=200)
+        if ran.returncode != 0 or not os.path.getsize(out):
+            sys.stderr.write("".join(line + "\n" for line in ran.tail))
+            raise SystemExit(f"child with {t} threads failed ({ran.reason})")
         with open(out) as f:
             runs.extend(json.load(f)["runs"])
         os.unlink(out)

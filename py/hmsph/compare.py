@@ -3,9 +3,10 @@ section "DEM versus SPH").
 
 :func:`main` runs both models on the same Werribee bar with the same options, each in
 its own child YADE process (``yade -jN -n -x scripts/werribee.py ...`` and ``yade -jN
--n -x scripts/dem_werribee.py ...``, the yade executable and environment of this
-process), so that the wall time and the peak memory of each are its own; their progress
-lines are passed through, prefixed by the model. ``--from-outputs SPH_DIR DEM_DIR``
+-n -x scripts/dem_werribee.py ...``; which yade: ``--yade``, else $HMSPH_YADE, else the
+build tree's yade-hmsph, else Debian's yade, see :mod:`hmsph.framework.child`), so that
+the wall time and the peak memory of each are its own; their progress lines are passed
+through, prefixed by the model. ``--from-outputs SPH_DIR DEM_DIR``
 reads saved outputs instead. Either way, the crack maps of both models are rebuilt
 from their outputs (SPH: ``fields.npz``; DEM: the ``dem-spheres-*.vtk`` file) and
 measured again with the same :func:`hmsph.analysis.crack_measures`, so that the two
@@ -29,19 +30,15 @@ import json
 import math
 import os
 import shlex
-import shutil
-import signal
-import subprocess
 import sys
-import threading
 import time
-from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from hmsph.framework import checks, memory, outputs, threads
+from hmsph.framework import checks, child, outputs
+from hmsph.framework.child import yade_command
 
 __all__ = [
     "MODELS",
@@ -126,8 +123,8 @@ def argument_parser() -> argparse.ArgumentParser:
       help="more options for scripts/dem_werribee.py (one string, split like a shell; repeatable)")
     a("--from-outputs", nargs=2, metavar=("SPH_DIR", "DEM_DIR"),
       help="compare saved outputs (the --out folders of the two scripts) instead of running")
-    a("--yade", help="the yade command of the child runs (default: the yade running this script, "
-                     "else $YADE or yade on PATH)")
+    a("--yade", help="the yade command of the child runs (default: $HMSPH_YADE, else the build tree's "
+                     "yade-hmsph, else Debian's yade)")
     a("--timeout", type=float, default=None, help="wall seconds after which a run is stopped (default: none)")
     a("--out", default=None, help="output folder (default out/compare-h<h>-dx<dx>)")
     return p
@@ -195,23 +192,6 @@ def check_child_arguments(opts: dict) -> None:
             raise ValueError(f"{model} run: {e}") from None
 
 
-def yade_command(explicit: str | None = None) -> list:
-    """The yade command of the child runs: ``explicit`` (split like a shell); else the
-    yade that runs this process (``sys.executable`` and the launcher in
-    ``sys.orig_argv``); else $YADE; else ``yade`` on PATH."""
-    if explicit:
-        return shlex.split(explicit)
-    argv = list(getattr(sys, "orig_argv", []) or [])
-    if len(argv) >= 2 and os.path.basename(argv[1]).startswith("yade"):
-        return [sys.executable, os.path.abspath(argv[1]) if os.path.exists(argv[1]) else argv[1]]
-    if os.environ.get("YADE"):
-        return shlex.split(os.environ["YADE"])
-    found = shutil.which("yade")
-    if found:
-        return [found]
-    raise RuntimeError("no yade to run the models: run compare.py with yade, or give --yade")
-
-
 def _scripts_dir() -> Path:
     """The folder of scripts/werribee.py and scripts/dem_werribee.py: that of the
     running compare.py, else the source tree of this module, else ./scripts."""
@@ -256,92 +236,40 @@ class ModelResult:
         return self.status == "ok"
 
 
-def _child_env() -> dict:
-    env = dict(os.environ)
-    for k in ("YADE_BATCH", threads.RESTART_ENV):
-        env.pop(k, None)
-    env["PYTHONUNBUFFERED"] = "1"
-    return env
-
-
-def _exit_reason(rc: int) -> str:
-    if rc < 0:
-        try:
-            name = signal.Signals(-rc).name
-        except ValueError:
-            name = str(-rc)
-        return f"killed by signal {name}"
-    return f"exit status {rc}"
-
-
 def run_child(model: str, opts: dict, *, yade=None, echo=print) -> ModelResult:
     """Run one model in a child YADE process and wait for it.
 
-    The command is ``<yade> -jN -n -x scripts/<script> <child_arguments>``; stdout and
-    stderr are merged, written to ``<out>/<model>.log`` and passed to ``echo`` line by
-    line, prefixed by ``[<model>]``. The child runs in its own process group (stopped
-    as a whole after ``opts["timeout"]`` seconds). Wall time and peak memory
-    (ru_maxrss of the child, from wait4), CPU time and the machine's load average at
-    the start and the end are measured here."""
+    The command is ``<yade> -jN -n -x scripts/<script> <child_arguments>``
+    (:func:`hmsph.framework.child.script_command`; ``yade`` default
+    :func:`hmsph.framework.child.yade_command` of ``opts["yade"]``); stdout and stderr
+    are merged, written to ``<out>/<model>.log`` and passed to ``echo`` line by line,
+    prefixed by ``[<model>]``. The child runs in its own process group (stopped as a
+    whole after ``opts["timeout"]`` seconds). Wall time and peak memory (ru_maxrss of
+    the child, from wait4), CPU time and the machine's load average at the start and
+    the end are measured here (:func:`hmsph.framework.child.run`)."""
     out = outputs.make(Path(opts["out"]).resolve())
     res = ModelResult(model=model, out=out / _SUBDIR[model])
-    cmd = (yade_command(opts.get("yade")) if yade is None else list(yade)) + [
-        f"-j{int(opts['threads'])}", "-n", "-x", str(_scripts_dir() / _SCRIPTS[model])
-    ] + child_arguments(model, opts)
+    yade = yade_command(opts.get("yade")) if yade is None else list(yade)
+    cmd = child.script_command(yade, _scripts_dir() / _SCRIPTS[model], child_arguments(model, opts),
+                               threads=int(opts["threads"]))
     res.command = cmd
     res.log = out / f"{_SUBDIR[model]}.log"
-    tail = deque(maxlen=40)
     echo(f"[{model}] {' '.join(shlex.quote(c) for c in cmd)}")
-    load0 = os.getloadavg()[0]
-    t0 = res.started = time.time()
-    timed_out, finished = threading.Event(), threading.Event()
-    with open(res.log, "w") as log:
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             bufsize=1, env=_child_env(), start_new_session=True,
-                             errors="replace")
-        timer = None
-        if opts.get("timeout"):
-            def stop():
-                timed_out.set()
-                for sig, wait in ((signal.SIGTERM, 10.0), (signal.SIGKILL, 0.0)):
-                    try:
-                        os.killpg(p.pid, sig)
-                    except ProcessLookupError:
-                        return
-                    if finished.wait(wait):
-                        return
-            timer = threading.Timer(float(opts["timeout"]), stop)
-            timer.daemon = True
-            timer.start()
-        try:
-            for line in p.stdout:
-                line = line.rstrip("\n")
-                log.write(line + "\n")
-                log.flush()
-                tail.append(line)
-                echo(f"[{model}] {line}")
-        except KeyboardInterrupt:
-            os.killpg(p.pid, signal.SIGTERM)
-            raise
-        finally:
-            finished.set()
-            p.stdout.close()
-            if timer is not None:
-                timer.cancel()
-            _, status, usage = os.wait4(p.pid, 0)
-            p.returncode = os.waitstatus_to_exitcode(status)
-    res.process_wall_time_s = time.time() - t0
-    res.process_cpu_time_s = usage.ru_utime + usage.ru_stime
-    res.process_peak_memory_mb = memory.rusage_peak_mb(usage)
-    res.load_average = [load0, os.getloadavg()[0]]
-    res.exit_status = p.returncode
-    if timed_out.is_set():
-        res.status, res.reason = "failed", f"timed out after {opts['timeout']:g} s ({_exit_reason(p.returncode)})"
-    elif p.returncode != 0:
-        res.status, res.reason = "failed", _exit_reason(p.returncode)
+    res.started = time.time()
+    ran = child.run(cmd, on_line=lambda line: echo(f"[{model}] {line}"), log=res.log,
+                    timeout=opts.get("timeout"))
+    res.process_wall_time_s = ran.wall_s
+    res.process_cpu_time_s = ran.cpu_s
+    res.process_peak_memory_mb = ran.peak_memory_mb
+    res.load_average = ran.load_average
+    res.exit_status = ran.returncode
+    if ran.timed_out:
+        res.status, res.reason = "failed", f"timed out after {opts['timeout']:g} s ({ran.reason})"
+    elif ran.returncode != 0:
+        res.status, res.reason = "failed", ran.reason
     if not res.ok:
-        errs = [l for l in tail if "error" in l.lower() or "Traceback" in l]
-        res.error_lines = (errs or list(tail))[-6:]
+        errs = [line for line in ran.tail if "error" in line.lower() or "Traceback" in line]
+        res.error_lines = (errs or ran.tail)[-6:]
     return res
 
 

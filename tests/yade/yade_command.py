@@ -1,14 +1,9 @@
 """The command that starts a YADE with this build's plugin, for tests that run scripts
 in a YADE process of their own."""
-import os
-import sys
-from pathlib import Path
+from hmsph.framework import child
 
 
 def yade_command():
-    """The build tree's yade-hmsph wrapper (next to the prefix), else Debian's yade with
-    this environment (YADE_PREFIX and PYTHONPATH set by ctest)."""
-    wrapper = Path(os.environ["YADE_PREFIX"]).parent / "yade-hmsph"
-    if wrapper.is_file():
-        return [str(wrapper)]
-    return [sys.executable, "/usr/bin/yade"]
+    """The yade of hmsph's child runs (hmsph.framework.child.yade_command): under ctest
+    the build tree's yade-hmsph wrapper, next to YADE_PREFIX."""
+    return child.yade_command()

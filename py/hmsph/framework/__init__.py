@@ -14,7 +14,9 @@ One module, one job:
 - :mod:`~hmsph.framework.batch` -- yade-batch jobs: the table line as option defaults,
   the line's description;
 - :mod:`~hmsph.framework.outputs` -- output folders: default names, one batch-folder
-  policy.
+  policy;
+- :mod:`~hmsph.framework.child` -- child YADE runs: which yade, the script's command
+  line, running it with its output passed on.
 
 None of them imports YADE when loaded.
 """
