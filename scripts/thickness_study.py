@@ -29,6 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
 
 from hmsph.framework import child  # noqa: E402
+from hmsph.framework import summary as run_summary  # noqa: E402
 from hmsph.framework.progress import say  # noqa: E402
 
 THICKNESS_CASES = ["bar-h8", "bar-h12", "bar-h16", "disc-h4", "disc-h8", "disc-h16"]
@@ -238,7 +239,7 @@ def main(argv=None):
                 failed.append(case)
                 continue
             say(f"== {case} done in {ran.wall_s:.0f} s")
-        summ = json.loads((folder / "summary.json").read_text())
+        summ = run_summary.load(folder / "summary.json")
         rows.append(row(case, kind, h, dx, summ))
     if a.dry_run:
         return 0

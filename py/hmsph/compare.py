@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import argparse
 import datetime
-import json
 import math
 import os
 import shlex
@@ -38,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from hmsph.framework import checks, child, outputs
+from hmsph.framework import summary as run_summary
 from hmsph.framework.child import yade_command
 
 __all__ = [
@@ -353,7 +353,7 @@ def read_outputs(res: ModelResult) -> ModelResult:
         res.status, res.reason = "failed", f"{path} is from an earlier run (not rewritten)"
         return res
     try:
-        res.summary = analysis.load_summary(path)
+        res.summary = run_summary.load(path)
     except (OSError, ValueError) as e:
         res.status, res.reason = "failed", f"unreadable {path}: {e}"
         return res
@@ -539,7 +539,7 @@ def _crack_rule_text(r: ModelResult) -> str:
 def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
     """Write comparison.md, comparison.json and comparison.png to ``opts["out"]``;
     returns the JSON document."""
-    from hmsph import analysis, plots
+    from hmsph import plots
     out = outputs.make(opts["out"])
     rows = table_rows(results, live=live)
     md = markdown(rows, results, opts, live=live)
@@ -583,7 +583,7 @@ def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
             "maps_source": r.maps_source, "measures_match_saved": r.measures_match_saved,
             "measures": r.measures,
         }
-    analysis.save_summary(doc, out / "comparison.json")
+    run_summary.save(doc, out / "comparison.json")
     return doc
 
 
@@ -609,7 +609,7 @@ def compare(opts: dict, *, echo=print) -> dict:
         models = []
         for d in dirs:
             try:
-                models.append(json.loads((d / "summary.json").read_text()).get("model"))
+                models.append(run_summary.load(d / "summary.json").get("model"))
             except (OSError, ValueError):
                 models.append(None)
         if models == ["DEM", "SPH"]:

@@ -40,7 +40,8 @@ from pathlib import Path
 import numpy as np
 
 from hmsph.framework import batch, callbacks, checks, outputs, threads
-from hmsph.framework.memory import peak_memory_mb
+from hmsph.framework import summary as run_summary
+from hmsph.framework.memory import peak_memory_mb  # noqa: F401 - hmsph.runs.peak_memory_mb
 from hmsph.framework.progress import Clock, eta_s, say
 
 __all__ = [
@@ -449,7 +450,7 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     Returns the updated summary."""
     from hmsph import analysis, plots
     out = Path(out)
-    summ = analysis.load_summary(out / "summary.json")
+    summ = run_summary.load(out / "summary.json")
     f = dict(np.load(out / "fields.npz"))
     par = summ["parameters"]
     thr = checks.in_range("crack_threshold",
@@ -467,7 +468,7 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
                               title=_title(kind, sample["dims_m"], sample["spacing_m"],
                                            summ["final_shrinkage"], measures),
                               value_label="max damage (black: cracked)")
-        analysis.save_summary(summ, out / "summary.json")
+        run_summary.save(summ, out / "summary.json")
     return summ
 
 
@@ -503,10 +504,11 @@ def _material_settings(r: Run) -> dict:
 
 
 def summary(r: Run, measures: dict, fields: dict) -> dict:
-    """The run's summary, in the schema shared with the DEM script:
-    model, sample, particles, fixed_particles, interactions, time_steps, dt_s,
-    simulated_time_s, wall_time_s, peak_memory_mb, first_crack_shrinkage,
-    final_shrinkage, full_fractures, measures, parameters; plus ``sph`` details."""
+    """The run's summary, in the schema shared with the DEM script
+    (:data:`hmsph.framework.summary.SCHEMA`): model, sample, particles,
+    fixed_particles, interactions, time_steps, dt_s, simulated_time_s, wall_time_s,
+    peak_memory_mb, first_crack_shrinkage, final_shrinkage; then full_fractures,
+    measures, parameters and the ``sph`` details."""
     O, _ = _yade()
     s, c, st = r.setup, r.controller, r.stress
     m, m0 = s.material, s.base_material
@@ -535,19 +537,12 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
         "first_crack_strain_theory": 3 * m.first_crack_strain,
     })
     n_cracked = int(cracked(fields, s.opts["crack_threshold"]).sum())
-    return {
-        "model": "SPH",
-        "sample": sample,
-        "particles": int(s.sample.n_real),
-        "fixed_particles": int(s.sample.n_virtual),
-        "interactions": int(O.interactions.countReal()),
-        "time_steps": steps,
-        "dt_s": float(sim / steps) if steps else float(O.dt),
-        "simulated_time_s": sim,
-        "wall_time_s": wall,
-        "peak_memory_mb": peak_memory_mb(),
-        "first_crack_shrinkage": None if c.first_crack is None else float(c.first_crack),
-        "final_shrinkage": float(c.shrinkage()),
+    out = run_summary.shared(
+        model="SPH", sample=sample, particles=s.sample.n_real, fixed_particles=s.sample.n_virtual,
+        interactions=O.interactions.countReal(), time_steps=steps,
+        dt_s=sim / steps if steps else O.dt, simulated_time_s=sim, wall_time_s=wall,
+        first_crack_shrinkage=c.first_crack, final_shrinkage=c.shrinkage())
+    out.update({
         "full_fractures": int(st.nFullyFractured),
         "measures": measures,
         "parameters": params,
@@ -569,7 +564,8 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
             "timings_s": r.timings,
             "plugin": r.plugin,
         },
-    }
+    })
+    return out
 
 
 def finish(r: Run, *, progress=say) -> dict:
@@ -593,7 +589,7 @@ def finish(r: Run, *, progress=say) -> dict:
     title = _title(s.kind, s.sample.dims, s.sample.spacing, summ["final_shrinkage"], measures)
     plots.save_crack_maps(maps, out / "sph_crack_maps.png", title=title,
                           value_label="max damage (black: cracked)")
-    analysis.save_summary(summ, out / "summary.json")
+    run_summary.save(summ, out / "summary.json")
     r.summary = summ
     if progress is not None:
         m = measures

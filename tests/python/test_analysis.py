@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from hmsph import analysis as an
+from hmsph.framework import summary as run_summary
 from hmsph.samples import disc, werribee_bar
 
 L, B, H, DX = 0.25, 0.03, 0.016, 0.001     # 250 x 30 x 16 cells
@@ -343,7 +344,7 @@ def test_summary_json_roundtrip(bar, tmp_path):
         if isinstance(v, list):
             return all(plain(x) for x in v)
         return v is None or type(v) in (bool, int, float, str)
-    assert plain(an._plain(s))
+    assert plain(run_summary.plain(s))
     odd = an.save_summary({"a": np.float64("nan"), "b": np.int64(3), "c": np.arange(2)},
                           tmp_path / "odd.json")
     assert an.load_summary(odd) == {"a": None, "b": 3, "c": [0, 1]}

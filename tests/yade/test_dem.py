@@ -15,6 +15,7 @@ import pytest
 from yade import O
 
 from hmsph import analysis, dem, materials
+from hmsph.framework import summary
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "dem_werribee.py"
@@ -108,6 +109,7 @@ def test_small_bar_cracks_and_summary(tmp_path):
         assert key in saved, key
         assert isinstance(saved[key], typ), (key, saved[key])
     assert saved["model"] == "DEM"
+    assert summary.problems(saved) == []
     assert saved["sample"]["dims_m"] == {"length": 0.1, "width": 0.02, "thickness": 0.008}
     assert saved["sample"]["spacing_m"] == 0.002
     assert saved["final_shrinkage"] == pytest.approx(-0.03)

@@ -12,6 +12,7 @@ from yade_command import yade_command
 from yade import O
 
 import hmsph.runs as runs
+from hmsph.framework import summary
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -37,6 +38,7 @@ def check_schema(summ):
         assert isinstance(summ[key], types), (key, type(summ[key]))
         assert not isinstance(summ[key], bool), key
     assert summ["model"] == "SPH"
+    assert summary.problems(summ) == []          # the framework's schema, the same keys
     for key in ("dims_m", "spacing_m"):
         assert key in summ["sample"]
     for key in ("crack_intensity_factor", "n_segments", "n_clods", "total_crack_length_m",

@@ -16,7 +16,7 @@ Pipeline:
    of the skeleton graph, total crack length, mean crack width, clods; plus crack
    depths and, for bars, transverse cracks and their spacing.
 3. :func:`summarize` does both and returns a JSON-ready dict; :func:`save_summary`
-   writes it.
+   (:func:`hmsph.framework.summary.save`) writes it.
 
 Every public name is importable from ``hmsph.analysis``.
 
@@ -25,12 +25,6 @@ view: ``[i, k]``, k along z); all lengths in metres, areas in m^2.
 """
 
 from __future__ import annotations
-
-import json
-import math
-from pathlib import Path
-
-import numpy as np
 
 __all__ = [
     "CrackMaps",
@@ -55,33 +49,6 @@ from .maps import (MAX_VOXELS, CrackMaps, crack_maps, cracked_mask, estimate_spa
 from .skeleton import skeleton_graph, skeletonize  # noqa: F401
 from .measures import TRANSVERSE_RULES, count_clods, crack_measures, summarize, transverse_cracks  # noqa: F401
 
-
-def _plain(obj):
-    """Convert numpy scalars/arrays to plain Python, NaN/inf to None."""
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _plain(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        f = float(obj)
-        return f if math.isfinite(f) else None
-    return obj
-
-
-def save_summary(summary: dict, path) -> Path:
-    """Write a summary dict as JSON (numpy values made plain, NaN as null)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(_plain(summary), indent=2, allow_nan=False) + "\n")
-    return path
-
-
-def load_summary(path) -> dict:
-    """Read a summary written by :func:`save_summary`."""
-    return json.loads(Path(path).read_text())
+# The summary's JSON I/O is the run framework's; these names stay for the callers of
+# hmsph.analysis.
+from hmsph.framework.summary import load as load_summary, save as save_summary  # noqa: F401

@@ -56,9 +56,11 @@ __all__ = [
     "main",
 ]
 
+from hmsph.framework.memory import peak_memory_mb  # noqa: F401
+
 from .defaults import DEFAULTS
 from .calibration import Calibration, calibrate
 from .scene import MAX_PARTICLES, RIGID_BOND_FORCE, BarLayout, DemScene, bar_layout, build_bar, build_block  # noqa: F401
-from .drying import crack_maps, crack_state, peak_memory_mb, shrink, summary  # noqa: F401
+from .drying import crack_maps, crack_state, shrink, summary  # noqa: F401
 from .tension import tension_test  # noqa: F401
 from .cli import argument_parser, main, parse_options, run, table_defaults  # noqa: F401

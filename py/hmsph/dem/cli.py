@@ -9,6 +9,7 @@ import sys
 import time
 
 from hmsph.framework import batch, checks, outputs, threads
+from hmsph.framework import summary as run_summary
 from hmsph.framework.progress import say
 
 from .calibration import calibrate
@@ -151,7 +152,7 @@ def run(opts: dict, *, progress=say) -> dict:
     maps = crack_maps(scene, state)
     measures = analysis.crack_measures(maps)
     summ = summary(scene, result, measures, state=state, extra={"build_time_s": build_s})
-    analysis.save_summary(summ, out / "summary.json")
+    run_summary.save(summ, out / "summary.json")
     title = (f"DEM (JCFpm), h = {layout.dims['thickness']*1e3:g} mm, dx = {layout.spacing*1e3:g} mm, "
              f"shrinkage {result['final_shrinkage']:+.3f}: "
              f"{measures.get('n_transverse_cracks')} transverse cracks")

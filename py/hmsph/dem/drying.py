@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from hmsph.framework import callbacks, checks
-from hmsph.framework.memory import peak_memory_mb
+from hmsph.framework import summary as run_summary
 from hmsph.framework.progress import Clock, eta_s, say
 
 from .defaults import DEFAULTS
@@ -192,28 +192,23 @@ def crack_maps(scene: DemScene, state: dict | None = None):
 
 def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None = None,
             extra: dict | None = None) -> dict:
-    """The run's summary in the schema shared with the SPH script (doc/dem.md):
-    model, sample, particles, fixed_particles, interactions, time_steps, dt_s,
-    simulated_time_s, wall_time_s, peak_memory_mb, first_crack_shrinkage,
-    final_shrinkage, broken_bonds, measures; plus DEM details (bonds, calibration,
-    parameters, history, cracked spheres per layer)."""
+    """The run's summary in the schema shared with the SPH script
+    (:data:`hmsph.framework.summary.SCHEMA`, doc/dem.md): model, sample, particles,
+    fixed_particles, interactions, time_steps, dt_s, simulated_time_s, wall_time_s,
+    peak_memory_mb, first_crack_shrinkage, final_shrinkage; then broken_bonds,
+    measures and the DEM details (bonds, calibration, parameters, history, cracked
+    spheres per layer)."""
     O, _, _ = _yade()
     st = crack_state(scene) if state is None else state
     layers = scene.layout.layer
     per_layer = [int(st["cracked"][layers == k].sum()) for k in range(scene.layout.grid[2])]
-    out = {
-        "model": "DEM",
-        "sample": scene.layout.sample_summary(),
-        "particles": int(len(scene.ids)),
-        "fixed_particles": int(len(scene.base_ids)),
-        "interactions": int(O.interactions.countReal()),
-        "time_steps": int(result["time_steps"]),
-        "dt_s": float(result["dt_s"]),
-        "simulated_time_s": float(result["simulated_time_s"]),
-        "wall_time_s": float(result["wall_time_s"]),
-        "peak_memory_mb": peak_memory_mb(),
-        "first_crack_shrinkage": result["first_crack_shrinkage"],
-        "final_shrinkage": float(result["final_shrinkage"]),
+    out = run_summary.shared(
+        model="DEM", sample=scene.layout.sample_summary(), particles=len(scene.ids),
+        fixed_particles=len(scene.base_ids), interactions=O.interactions.countReal(),
+        time_steps=result["time_steps"], dt_s=result["dt_s"],
+        simulated_time_s=result["simulated_time_s"], wall_time_s=result["wall_time_s"],
+        first_crack_shrinkage=result["first_crack_shrinkage"], final_shrinkage=result["final_shrinkage"])
+    out.update({
         "broken_bonds": int(result["broken_bonds"]),
         "measures": measures,
         "dem": {
@@ -232,7 +227,7 @@ def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None
             "parameters": dict(scene.parameters),
             "history": result.get("history", []),
         },
-    }
+    })
     if extra:
         out["dem"].update(extra)
     return out

@@ -16,7 +16,9 @@ One module, one job:
 - :mod:`~hmsph.framework.outputs` -- output folders: default names, one batch-folder
   policy;
 - :mod:`~hmsph.framework.child` -- child YADE runs: which yade, the script's command
-  line, running it with its output passed on.
+  line, running it with its output passed on;
+- :mod:`~hmsph.framework.summary` -- the summary's shared keys (``summary.json``) and
+  its JSON I/O.
 
 None of them imports YADE when loaded.
 """
