@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hmsph import dem, runs
 from hmsph.framework import checks, child, outputs
 from hmsph.framework import summary as run_summary
 from hmsph.framework.child import yade_command
@@ -69,23 +70,14 @@ _SCRIPTS = {"SPH": "werribee.py", "DEM": "dem_werribee.py"}
 _SUBDIR = {"SPH": "sph", "DEM": "dem"}
 _LABEL = {"SPH": "Fracturing SPH (hmsph)", "DEM": "DEM (YADE JCFpm)"}
 
-#: Defaults (SI): the SPH bar's defaults (doc/werribee.md), given to both models.
-DEFAULTS = {
-    "length": 0.25,
-    "width": 0.03,
-    "thickness": 0.008,
-    "spacing": 0.002,
-    "shrinkage": -0.05,
-    "duration": 0.3,
-    "hold": 0.0,
-    "gwc": 80.0,
-    "damping": 0.6,
-    "density_scale": 4.0,
-    "threads": 2,
-    "progress_period": 10.0,
-}
-#: The options both scripts take, under the same name (lengths in mm on the command line).
-SHARED = tuple(DEFAULTS)
+#: The options both scripts take, under the same name (lengths in mm on the command
+#: line), in the order of the DEM's options: those of :data:`hmsph.dem.DEFAULTS` that
+#: :data:`hmsph.runs.DEFAULTS` ["bar"] has too, but the output folder.
+SHARED = tuple(k for k in dem.DEFAULTS if k in runs.DEFAULTS["bar"] and k != "out")
+
+#: Defaults (SI), given to both models: the SPH bar's (doc/werribee.md), except that
+#: each run gets 2 threads and prints a progress line every 10 s.
+DEFAULTS = dict({k: runs.DEFAULTS["bar"][k] for k in SHARED}, threads=2, progress_period=10.0)
 _LENGTHS = ("length", "width", "thickness", "spacing")
 
 
@@ -178,7 +170,6 @@ def child_arguments(model: str, opts: dict) -> list:
 def check_child_arguments(opts: dict) -> None:
     """Parse and check both runs' options the way the scripts will (pure Python, no
     YADE), so that bad input stops before anything runs. Raises ValueError."""
-    from hmsph import dem, runs
     for model in MODELS:
         argv = child_arguments(model, opts)
         try:
@@ -306,25 +297,17 @@ def read_vtk_spheres(path) -> dict:
 
 
 def sph_maps(out_dir, summary: dict):
-    """The SPH run's crack maps from ``fields.npz`` (the rule and settings of
-    :func:`hmsph.runs.crack_maps`: reference positions, maxDamage > crack_threshold or
-    fully fractured, coloured by maxDamage)."""
-    from hmsph import analysis, runs
-    f = dict(np.load(Path(out_dir) / "fields.npz"))
-    s = summary["sample"]
-    thr = float(summary["parameters"]["crack_threshold"])
-    return analysis.crack_maps(np.asarray(f["refPos"]), runs.cracked(f, thr),
-                               value=np.asarray(f["maxDamage"], dtype=float),
-                               opening=np.asarray(f["opening"], dtype=float),
-                               spacing=float(s["spacing_m"]), footprint=tuple(s["footprint_m"]))
+    """The SPH run's crack maps from ``fields.npz``, by the SPH runs' own rule and
+    settings (:func:`hmsph.runs.maps_from_outputs`: reference positions, maxDamage >
+    crack_threshold or fully fractured, coloured by maxDamage)."""
+    return runs.maps_from_outputs(dict(np.load(Path(out_dir) / "fields.npz")), summary)
 
 
 def dem_maps(out_dir, summary: dict):
     """The DEM run's crack maps from its spheres file (``dem-spheres-*.vtk``, the last
-    one): reference position = position - displacement, cracked = lost a bond
-    (brokenBonds > 0), coloured by the damage index (the rule of
-    :func:`hmsph.dem.crack_maps`)."""
-    from hmsph import analysis
+    one), by the DEM's own rule (:func:`hmsph.dem.maps_from`): reference position =
+    position - displacement, cracked = lost a bond (brokenBonds > 0), coloured by the
+    damage index."""
     files = sorted(Path(out_dir).glob("dem-spheres-*.vtk"))
     if not files:
         raise FileNotFoundError(f"{out_dir}: no dem-spheres-*.vtk (was the DEM run made with --no-vtk?)")
@@ -333,9 +316,8 @@ def dem_maps(out_dir, summary: dict):
         if key not in v:
             raise ValueError(f"{files[-1]}: no '{key}' field")
     s = summary["sample"]
-    ref = v["points"] - v["displacement"]
-    return analysis.crack_maps(ref, v["brokenBonds"] > 0, value=np.clip(v["damage"], 0.0, 1.0),
-                               spacing=float(s["spacing_m"]), footprint=tuple(s["footprint_m"]))
+    return dem.maps_from(v["points"] - v["displacement"], v["brokenBonds"], v["damage"],
+                         s["spacing_m"], s["footprint_m"])
 
 
 def read_outputs(res: ModelResult) -> ModelResult:
@@ -495,7 +477,7 @@ def markdown(rows: list, results: dict, opts: dict, *, live: bool) -> str:
     lines += ["", "Notes:"]
     lines.append("- Crack maps rebuilt from each run's outputs and measured with the same "
                  "`hmsph.analysis.crack_measures` (doc/analysis.md). Crack rules: SPH "
-                 + _crack_rule_text(results["SPH"]) + "; DEM: a sphere is cracked when it lost a bond.")
+                 + _crack_rule_text(results["SPH"]) + "; DEM: " + dem.CRACK_RULE + ".")
     lines.append("- First crack: SPH, the first particle with damage > 0; DEM, the first broken bond "
                  "(both: the tensile strength reached somewhere).")
     if live:

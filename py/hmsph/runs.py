@@ -58,6 +58,7 @@ __all__ = [
     "crack_fields",
     "cracked",
     "crack_maps",
+    "maps_from_outputs",
     "summary",
     "reanalyse",
     "peak_memory_mb",
@@ -427,6 +428,16 @@ def crack_maps(setup: Setup, fields: dict):
     return _maps_from(s.kind, fields, s.spacing, s.footprint, setup.opts["crack_threshold"])
 
 
+def maps_from_outputs(fields: dict, summary: dict, crack_threshold: float | None = None):
+    """The crack maps of a finished run from its outputs: ``fields`` (the arrays of its
+    ``fields.npz``) and ``summary`` (its ``summary.json``: the sample, and the crack
+    threshold unless ``crack_threshold`` is given). The rule and settings of
+    :func:`crack_maps`."""
+    sample = summary["sample"]
+    thr = summary["parameters"]["crack_threshold"] if crack_threshold is None else crack_threshold
+    return _maps_from(sample["kind"], fields, sample["spacing_m"], tuple(sample["footprint_m"]), thr)
+
+
 def _maps_from(kind, fields, spacing, footprint, threshold):
     from hmsph import analysis
     return analysis.crack_maps(np.asarray(fields["refPos"]), cracked(fields, threshold),
@@ -455,9 +466,8 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     par = summ["parameters"]
     thr = checks.in_range("crack_threshold",
                           par["crack_threshold"] if crack_threshold is None else crack_threshold, 0, 1)
+    maps = maps_from_outputs(f, summ, thr)
     sample = summ["sample"]
-    kind = sample["kind"]
-    maps = _maps_from(kind, f, sample["spacing_m"], tuple(sample["footprint_m"]), thr)
     measures = analysis.crack_measures(maps)
     summ["measures"] = measures
     par["crack_threshold"] = thr
@@ -465,7 +475,7 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     summ["sph"]["cracked_particles_rule"] = int(cracked(f, thr).sum())
     if write:
         plots.save_crack_maps(maps, out / "sph_crack_maps.png",
-                              title=_title(kind, sample["dims_m"], sample["spacing_m"],
+                              title=_title(sample["kind"], sample["dims_m"], sample["spacing_m"],
                                            summ["final_shrinkage"], measures),
                               value_label="max damage (black: cracked)")
         run_summary.save(summ, out / "summary.json")

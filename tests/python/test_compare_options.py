@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hmsph import compare
+from hmsph import compare, dem, runs
 
 
 def test_defaults_and_units():
@@ -20,6 +20,48 @@ def test_defaults_and_units():
     assert o["out"] == str(Path("out") / "compare-h12-dx1.5")
     assert o["sph_args"] == ["--crack-threshold", "0.3"]
     assert o["dem_args"] == ["--scatter", "0.05", "--seed", "4"]
+
+
+def test_defaults_come_from_the_models():
+    # the options both models take, in the DEM's order, with the SPH bar's defaults
+    assert compare.SHARED == ("length", "width", "thickness", "spacing", "shrinkage", "duration", "hold",
+                              "gwc", "damping", "density_scale", "threads", "progress_period")
+    assert all(k in dem.DEFAULTS and k in runs.DEFAULTS["bar"] for k in compare.SHARED)
+    for k in compare.SHARED:
+        if k not in ("threads", "progress_period"):
+            assert compare.DEFAULTS[k] == runs.DEFAULTS["bar"][k], k
+    assert (compare.DEFAULTS["threads"], compare.DEFAULTS["progress_period"]) == (2, 10.0)
+    assert dem.DEFAULTS["shrinkage"] != compare.DEFAULTS["shrinkage"] == -0.05   # the SPH bar's, not the DEM's
+
+
+def test_maps_from_outputs_use_the_models_rules(tmp_path):
+    # A bar of 10 x 3 x 2 cells: column 5 fully fractured, column 2 damaged below the
+    # SPH threshold, column 7 damaged above it. The DEM: column 3 lost bonds.
+    from hmsph import samples
+    bar = samples.werribee_bar(0.02, 0.006, 0.004, 0.002)
+    ref = bar.real_positions
+    i = np.round((ref[:, 0] - 0.001) / 0.002).astype(int)
+    sample = dict(bar.summary(), footprint_m=list(bar.footprint))
+    np.savez(tmp_path / "fields.npz", refPos=ref, maxDamage=np.select([i == 2, i == 7], [0.1, 0.5], 0.0),
+             fullFractures=(i == 5).astype(int), opening=np.zeros(len(ref)))
+    maps = compare.sph_maps(tmp_path, {"sample": sample, "parameters": {"crack_threshold": 0.2}})
+    assert np.nonzero(maps.top.any(axis=1))[0].tolist() == [5, 7]
+    assert maps.top_value[7, 0] == 0.5
+    vtk = tmp_path / "dem-spheres-00000100.vtk"
+    broken = (i == 3).astype(int) * 2
+    disp = np.zeros_like(ref)
+    disp[:, 2] = 1e-4
+    lines = ["# vtk DataFile Version 3.0.", "c", "ASCII", "DATASET POLYDATA", f"POINTS {len(ref)} double"]
+    lines += [" ".join(map(str, p)) for p in ref + disp]
+    lines += [f"POINT_DATA {len(ref)}", "SCALARS brokenBonds double 1", "LOOKUP_TABLE default"]
+    lines += [str(b) for b in broken]
+    lines += ["SCALARS damage double 1", "LOOKUP_TABLE default"] + [str(1.5 * b) for b in broken]   # > 1
+    lines += ["VECTORS displacement double"] + [" ".join(map(str, d)) for d in disp]
+    vtk.write_text("\n".join(lines) + "\n")
+    maps = compare.dem_maps(tmp_path, {"sample": sample})
+    assert np.nonzero(maps.top.any(axis=1))[0].tolist() == [3]
+    assert np.nanmax(maps.top_value) == 1.0                   # damage index clipped to 1
+    assert maps.n_particles == len(ref)
 
 
 def test_both_runs_get_the_same_options(tmp_path):

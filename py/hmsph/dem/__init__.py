@@ -47,7 +47,9 @@ __all__ = [
     "build_block",
     "shrink",
     "crack_state",
+    "cracked",
     "crack_maps",
+    "maps_from",
     "summary",
     "tension_test",
     "argument_parser",
@@ -61,6 +63,6 @@ from hmsph.framework.memory import peak_memory_mb  # noqa: F401
 from .defaults import DEFAULTS
 from .calibration import Calibration, calibrate
 from .scene import MAX_PARTICLES, RIGID_BOND_FORCE, BarLayout, DemScene, bar_layout, build_bar, build_block  # noqa: F401
-from .drying import crack_maps, crack_state, shrink, summary  # noqa: F401
+from .drying import CRACK_RULE, crack_maps, crack_state, cracked, maps_from, shrink, summary  # noqa: F401
 from .tension import tension_test  # noqa: F401
 from .cli import argument_parser, main, parse_options, run, table_defaults  # noqa: F401

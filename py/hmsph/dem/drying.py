@@ -177,17 +177,37 @@ def crack_state(scene: DemScene) -> dict:
         bonds[k] = st.nbInitBonds
         damage[k] = st.damageIndex
     return {"ref_positions": scene.ref_positions, "positions": pos, "broken": broken,
-            "bonds": bonds, "damage": np.clip(damage, 0.0, 1.0), "cracked": broken > 0}
+            "bonds": bonds, "damage": np.clip(damage, 0.0, 1.0), "cracked": cracked(broken)}
+
+
+#: The DEM's crack rule, in words (the summary states it).
+CRACK_RULE = "a sphere is cracked when it lost at least one bond"
+
+
+def cracked(broken) -> np.ndarray:
+    """The crack rule (:data:`CRACK_RULE`): True for the spheres that lost at least one
+    bond (``broken``: bonds lost per sphere, JCFpmState.nbBrokenBonds)."""
+    return np.asarray(broken) > 0
+
+
+def maps_from(ref_positions, broken, damage, spacing: float, footprint):
+    """The top/side crack maps of :mod:`hmsph.analysis` of a DEM bar from per-sphere
+    arrays: reference positions [m], bonds lost (the rule of :func:`cracked`), the
+    damage index (fraction of bonds lost, clipped to [0, 1]) as colour, voxel =
+    ``spacing`` [m], the bar's rectangular ``footprint`` (xmin, xmax, ymin, ymax) [m]."""
+    from hmsph import analysis
+    return analysis.crack_maps(np.asarray(ref_positions, dtype=float), cracked(broken),
+                               value=np.clip(np.asarray(damage, dtype=float), 0.0, 1.0),
+                               spacing=float(spacing), footprint=tuple(footprint))
 
 
 def crack_maps(scene: DemScene, state: dict | None = None):
-    """The top/side crack maps of :mod:`hmsph.analysis` for the DEM bar: reference
-    positions of the real spheres, cracked = lost a bond, coloured by the damage
-    index (fraction of bonds lost), voxel = dx, the bar's rectangular footprint."""
-    from hmsph import analysis
+    """The top/side crack maps of :mod:`hmsph.analysis` for the DEM bar
+    (:func:`maps_from`): reference positions of the real spheres, cracked = lost a bond,
+    coloured by the damage index, voxel = dx, the bar's rectangular footprint."""
     st = crack_state(scene) if state is None else state
-    return analysis.crack_maps(st["ref_positions"], st["cracked"], value=st["damage"],
-                               spacing=scene.layout.spacing, footprint=scene.layout.footprint)
+    return maps_from(st["ref_positions"], st["broken"], st["damage"], scene.layout.spacing,
+                     scene.layout.footprint)
 
 
 def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None = None,
@@ -219,7 +239,7 @@ def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None
             "shear_breaks": int(result.get("shear_breaks", 0)),
             "first_crack_time_s": result.get("first_crack_time_s"),
             "first_top_crack_shrinkage": result.get("first_top_crack_shrinkage"),
-            "crack_rule": "a sphere is cracked when it lost at least one bond",
+            "crack_rule": CRACK_RULE,
             "cracked_particles": int(st["cracked"].sum()),
             "cracked_particles_per_layer": per_layer,
             "threads": int(O.numThreads),
