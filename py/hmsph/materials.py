@@ -31,6 +31,7 @@ __all__ = [
     "GWC_RANGE",
     "RHO_WATER",
     "GS_WERRIBEE",
+    "SMOOTHING_RATIO",
     "werribee_clay",
     "slurry_density",
     "gwc_from_shrinkage",
@@ -48,6 +49,11 @@ RHO_WATER = 1000.0
 
 #: Specific gravity of the solids assumed for Werribee clay (and the disc material).
 GS_WERRIBEE = 2.7
+
+#: Smoothing length over particle spacing, h/dx [-]: the default of
+#: FracturingSphMat.smoothingRatio, which :mod:`hmsph.runs` uses to estimate the time
+#: step before the scene is built (tests/yade/test_constants.py checks that they agree).
+SMOOTHING_RATIO = 1.3
 
 #: Water contents [%] for which :func:`werribee_clay` evaluates the empirical laws.
 #: The laws of Tran et al. (2020) describe Werribee clay drying from the prepared

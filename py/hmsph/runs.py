@@ -208,7 +208,7 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
         sample = samples.disc(o["diameter"], o["thickness"], o["spacing"])
     mat = mat0.with_density(mat0.density * o["density_scale"])
 
-    h = 1.3 * sample.spacing  # FracturingSphMat.smoothingRatio
+    h = materials.SMOOTHING_RATIO * sample.spacing  # FracturingSphMat.smoothingRatio's default
     dt = o["courant"] * h / mat.p_wave_speed
     t_end = o["duration"] + o["hold"]
     steps = int(math.ceil(t_end / dt))
