@@ -159,6 +159,31 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
     Empty pixels inside the sample (a packing's gaps) take the values of the nearest
     occupied column.
     """
+    pos, mask, value, opening = _particles(positions, cracked, threshold, opening, value, include)
+    if int(top_layers) < 1:
+        raise ValueError(f"top_layers must be >= 1, got {top_layers!r}")
+    top_layers = int(top_layers)
+    dx = estimate_spacing(pos) if spacing is None else float(spacing)
+    if not (math.isfinite(dx) and dx > 0):
+        raise ValueError(f"spacing must be a positive finite length in metres, got {spacing!r}")
+    origin, shape = _voxel_grid(pos, dx, footprint)
+    occ, crk, val, opn = _bin(pos, mask, value, opening, origin, shape, dx)
+    top, top_val, top_opn, depth, top_h, has = _columns(occ, crk, val, opn, top_layers, dx, origin[2])
+    inside = ndimage.binary_fill_holes(has) if footprint is None else np.ones(has.shape, dtype=bool)
+    top, top_val, top_opn, depth, top_h = _fill_gaps(inside, has, top, top_val, top_opn, depth, top_h)
+    side, side_inside, side_frac, side_val = _side_view(occ, crk, val)
+    depth_profile = depth.max(axis=1) if shape[1] else np.zeros(shape[0])
+    return CrackMaps(spacing=dx, origin=origin, inside=inside, top=top,
+                     top_value=top_val, top_opening=top_opn, top_height=top_h,
+                     column_depth=depth, side=side, side_inside=side_inside,
+                     side_fraction=side_frac, side_value=side_val,
+                     depth_profile=depth_profile, n_particles=len(pos))
+
+
+def _particles(positions, cracked, threshold, opening, value, include):
+    """Step 1 of :func:`crack_maps`: the particles' arrays, checked, ``include``d only:
+    positions (n, 3), crack mask, colouring value (default the numeric ``cracked``
+    field, or the mask as 0/1), opening (or None)."""
     pos = np.asarray(positions, dtype=float)
     if pos.ndim != 2 or pos.shape[1] != 3:
         raise ValueError(f"positions must be an (N, 3) array, got shape {pos.shape}")
@@ -182,19 +207,16 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
             raise ValueError(f"include must have shape ({n},), got {include.shape}")
         pos, mask, value = pos[include], mask[include], value[include]
         opening = None if opening is None else opening[include]
-        n = len(pos)
-    if n == 0:
+    if len(pos) == 0:
         raise ValueError("no particles to map")
     if not np.all(np.isfinite(pos)):
         raise ValueError("positions contain NaN or inf")
-    if int(top_layers) < 1:
-        raise ValueError(f"top_layers must be >= 1, got {top_layers!r}")
-    top_layers = int(top_layers)
+    return pos, mask, value, opening
 
-    dx = estimate_spacing(pos) if spacing is None else float(spacing)
-    if not (math.isfinite(dx) and dx > 0):
-        raise ValueError(f"spacing must be a positive finite length in metres, got {spacing!r}")
 
+def _voxel_grid(pos, dx, footprint):
+    """Step 2: the voxel grid -- centre of voxel (0, 0, 0) [m] and (nx, ny, nz); x and y
+    over the footprint if given, else over the particles; z over the particles."""
     if footprint is None:
         x0, nx = _grid_axis(pos[:, 0], dx)
         y0, ny = _grid_axis(pos[:, 1], dx)
@@ -207,12 +229,18 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
         raise ValueError(
             f"the voxel grid would be {nx}x{ny}x{nz}; spacing={dx!r} m looks too small "
             "for these positions (lengths are in metres)")
+    return (x0, y0, z0), (nx, ny, nz)
 
-    idx = np.floor((pos - np.array([x0, y0, z0])) / dx + 0.5).astype(np.int64)
+
+def _bin(pos, mask, value, opening, origin, shape, dx):
+    """Step 3: the particles in their voxels (nearest voxel centre; those beyond the
+    grid in its edge voxels): occupied, cracked, the largest value and opening of
+    each voxel (-inf where none) as (nx, ny, nz) arrays (opening None if not given)."""
+    nx, ny, nz = shape
+    idx = np.floor((pos - np.array(origin)) / dx + 0.5).astype(np.int64)
     np.clip(idx, 0, np.array([nx - 1, ny - 1, nz - 1]), out=idx)
-    flat = np.ravel_multi_index(idx.T, (nx, ny, nz))
+    flat = np.ravel_multi_index(idx.T, shape)
     size = nx * ny * nz
-
     occ = np.zeros(size, dtype=bool)
     occ[flat] = True
     crk = np.zeros(size, dtype=bool)
@@ -223,20 +251,26 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
     if opening is not None:
         opn = np.full(size, -np.inf)
         np.maximum.at(opn, flat, np.where(np.isfinite(opening), opening, -np.inf))
-    occ, crk, val = occ.reshape(nx, ny, nz), crk.reshape(nx, ny, nz), val.reshape(nx, ny, nz)
-    if opn is not None:
-        opn = opn.reshape(nx, ny, nz)
+        opn = opn.reshape(shape)
+    return occ.reshape(shape), crk.reshape(shape), val.reshape(shape), opn
 
-    # Highest occupied voxel of each column (-1 where empty).
+
+def _columns(occ, crk, val, opn, top_layers, dx, z0):
+    """Step 4: each column of voxels read from its top down. Returns the top map
+    (cracked at the top), the largest value and opening over the top band, the crack
+    depth from the top [m], the height of the top surface [m] (NaN where empty), and
+    the columns holding particles.
+
+    The crack's run starts at the first cracked voxel within the top band of
+    ``top_layers`` voxels; below it, empty voxels (a packing's gaps) are passed over
+    and the first intact particle ends the run."""
+    nx, ny, nz = occ.shape
     has = occ.any(axis=2)
+    # Highest occupied voxel of each column (-1 where empty).
     ktop = np.where(has, nz - 1 - np.argmax(occ[:, :, ::-1], axis=2), -1)
-
     ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
     top_val = np.full((nx, ny), -np.inf)
     top_opn = None if opn is None else np.full((nx, ny), -np.inf)
-    # Walk each column down from its top voxel. The crack's run starts at the first
-    # cracked voxel within the top band of ``top_layers`` voxels; below it, empty voxels
-    # (a packing's gaps) are passed over and the first intact particle ends the run.
     alive = has.copy()
     started = np.zeros((nx, ny), dtype=bool)
     klow = np.full((nx, ny), -1)
@@ -257,14 +291,14 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
         alive &= ~(o & ~c & started)
         if d >= top_layers - 1:
             alive &= started
-    top = started
     depth = np.where(klow >= 0, (ktop - klow + 1) * dx, 0.0)
     top_h = np.where(has, z0 + (ktop + 0.5) * dx, np.nan)
+    return started, top_val, top_opn, depth, top_h, has
 
-    if footprint is None:
-        inside = ndimage.binary_fill_holes(has)
-    else:
-        inside = np.ones((nx, ny), dtype=bool)
+
+def _fill_gaps(inside, has, top, top_val, top_opn, depth, top_h):
+    """Step 5: empty pixels inside the sample (a packing's gaps) take the values of the
+    nearest occupied column; outside the sample: not cracked, depth 0, NaN values."""
     gaps = inside & ~has
     if gaps.any():
         _, (gi, gj) = ndimage.distance_transform_edt(~has, return_indices=True)
@@ -276,7 +310,13 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
     if top_opn is not None:
         top_opn = np.where(inside & np.isfinite(top_opn), top_opn, np.nan)
     top_h = np.where(inside, top_h, np.nan)
+    return top, top_val, top_opn, depth, top_h
 
+
+def _side_view(occ, crk, val):
+    """Step 6: the side view across the width -- cracked anywhere, occupied, the
+    cracked fraction of the occupied voxels and the mean value over them ((nx, nz),
+    NaN where empty)."""
     side = crk.any(axis=1)
     side_inside = occ.any(axis=1)
     n_occ = occ.sum(axis=1)
@@ -286,13 +326,7 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
         side_val = np.where(finite.any(axis=1),
                             np.where(finite, val, 0.0).sum(axis=1) / finite.sum(axis=1),
                             np.nan)
-    depth_profile = depth.max(axis=1) if ny else np.zeros(nx)
-
-    return CrackMaps(spacing=dx, origin=(x0, y0, z0), inside=inside, top=top,
-                     top_value=top_val, top_opening=top_opn, top_height=top_h,
-                     column_depth=depth, side=side, side_inside=side_inside,
-                     side_fraction=side_frac, side_value=side_val,
-                     depth_profile=depth_profile, n_particles=n)
+    return side, side_inside, side_frac, side_val
 
 
 def maps_for_sample(sample, cracked, **kwargs) -> CrackMaps:

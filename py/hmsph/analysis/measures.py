@@ -113,119 +113,146 @@ def transverse_cracks(maps: CrackMaps, *, axis=0, min_span=0.8, rule="oriented",
         raise ValueError(f"rule must be one of {TRANSVERSE_RULES}, got {rule!r}")
     if isinstance(max_offset, bool) or not isinstance(max_offset, (int, np.integer)) or max_offset < 0:
         raise ValueError(f"max_offset must be an integer >= 0, got {max_offset!r}")
-    top, inside, dx = maps.top, maps.inside, maps.spacing
-    rows_total = int(np.count_nonzero(inside.any(axis=axis)))
-    coords = maps.origin[axis] + dx * np.arange(top.shape[axis])
-    if rows_total == 0 or not top.any():
+    bar = _BarView(maps, axis, min_span)
+    if bar.rows_total == 0 or not maps.top.any():
         return []
+    if rule == "components":
+        cracks = _spanning_components(bar)
+    else:
+        cracks = [c for lo, hi in _crossing_bands(bar, _groups(_piece_intervals(bar)), max_offset)
+                  for c in _split(bar, lo, hi) if c is not None]
+    return sorted((bar.describe(c) for c in cracks), key=lambda c: c["position"])
 
-    def describe(comp):
-        rows = int(np.count_nonzero(comp.any(axis=axis)))
-        along = np.nonzero(comp)[axis]
-        depth = maps.column_depth[comp]
+
+class _BarView:
+    """The top map of a bar seen along its length (image axis ``axis``): the rows
+    across the bar that hold inside pixels, the pixel coordinates along it [m], the
+    map as ``[along, across]`` and its cracked fraction per column."""
+
+    def __init__(self, maps: CrackMaps, axis: int, min_span: float):
+        self.maps, self.axis, self.min_span = maps, axis, min_span
+        self.rows_total = int(np.count_nonzero(maps.inside.any(axis=axis)))
+        self.coords = maps.origin[axis] + maps.spacing * np.arange(maps.top.shape[axis])
+        self.img = np.moveaxis(maps.top, axis, 0)             # [along, across]
+        if self.rows_total:
+            self.cracked_fraction = self.img.sum(axis=1) / self.rows_total
+
+    def span(self, comp) -> float:
+        """The fraction of the width's rows in which ``comp`` (a boolean image) has a
+        pixel."""
+        return int(np.count_nonzero(comp.any(axis=self.axis))) / self.rows_total
+
+    def describe(self, comp) -> dict:
+        """A crack's entry: position, band, span, area, width, depths."""
+        dx = self.maps.spacing
+        rows = int(np.count_nonzero(comp.any(axis=self.axis)))
+        along = np.nonzero(comp)[self.axis]
+        depth = self.maps.column_depth[comp]
         return {
-            "position": float(coords[along].mean()),
-            "band": [float(coords[along.min()]), float(coords[along.max()])],
-            "span": float(rows / rows_total),
+            "position": float(self.coords[along].mean()),
+            "band": [float(self.coords[along.min()]), float(self.coords[along.max()])],
+            "span": float(rows / self.rows_total),
             "area": float(comp.sum() * dx * dx),
             "width": float(comp.sum() / rows * dx),
             "depth_max": float(depth.max()),
             "depth_mean": float(depth.mean()),
         }
 
-    def span_of(comp):
-        return int(np.count_nonzero(comp.any(axis=axis))) / rows_total
-
-    found = []
-    if rule == "components":
-        labels, n = ndimage.label(top, structure=_EIGHT)
-        for lab in range(1, n + 1):
-            comp = labels == lab
-            if span_of(comp) + 1e-12 >= min_span:
-                found.append(describe(comp))
-        return sorted(found, key=lambda c: c["position"])
-
-    # 1-2. Pieces of crack running across the bar.
-    oriented = _transverse_oriented(top, axis)
-    labels, n = ndimage.label(oriented, structure=_EIGHT)
-    if n == 0:
-        return []
-    piece_span = min(0.2, min_span)
-    intervals = []
-    for lab, sl in enumerate(ndimage.find_objects(labels), start=1):
-        comp = labels[sl] == lab
-        if span_of(comp) + 1e-12 >= piece_span:
-            intervals.append((sl[axis].start, sl[axis].stop - 1))
-    # 3. Groups: overlapping column intervals.
-    groups = []
-    for lo, hi in sorted(intervals):
-        if groups and lo <= groups[-1][1]:
-            groups[-1][1] = max(groups[-1][1], hi)
-        else:
-            groups.append([lo, hi])
-
-    # 4. A connected path across the width within a band of columns [lo, hi].
-    img = np.moveaxis(top, axis, 0)             # [along, across]
-    cracked_fraction = img.sum(axis=1) / rows_total
-
-    def crossing(lo, hi):
-        blab, bn = ndimage.label(img[lo:hi + 1], structure=_EIGHT)
+    def crossing(self, lo: int, hi: int):
+        """Step 4: the 8-connected component of the whole top map restricted to the
+        columns [lo, hi] with the most rows, if it spans ``min_span`` of the width (a
+        boolean image of the map's shape), else None."""
+        blab, bn = ndimage.label(self.img[lo:hi + 1], structure=_EIGHT)
         if bn == 0:
             return None
         rows = np.zeros(bn + 1, dtype=int)
         for lab, sl in enumerate(ndimage.find_objects(blab), start=1):
             rows[lab] = np.count_nonzero((blab[sl] == lab).any(axis=0))
         lab = int(np.argmax(rows))
-        if rows[lab] / rows_total + 1e-12 < min_span:
+        if rows[lab] / self.rows_total + 1e-12 < self.min_span:
             return None
-        comp = np.zeros(img.shape, dtype=bool)
+        comp = np.zeros(self.img.shape, dtype=bool)
         comp[lo:hi + 1] = blab == lab
-        return np.moveaxis(comp, 0, axis)
+        return np.moveaxis(comp, 0, self.axis)
 
-    # 5. Neighbouring groups that do not cross on their own (pieces of one crack
-    #    offset where a longitudinal crack cuts it) are joined when at most
-    #    ``max_offset`` columns apart and crossing together.
+
+def _spanning_components(bar: _BarView) -> list:
+    """``rule="components"``: the 8-connected components of the whole top map that
+    span ``min_span`` of the width, in label order."""
+    labels, n = ndimage.label(bar.maps.top, structure=_EIGHT)
+    comps = (labels == lab for lab in range(1, n + 1))
+    return [comp for comp in comps if bar.span(comp) + 1e-12 >= bar.min_span]
+
+
+def _piece_intervals(bar: _BarView) -> list:
+    """Steps 1-2: the column intervals (first, last) along the bar of the pieces of
+    crack running across it -- 8-connected components of the oriented crack pixels
+    (:func:`_transverse_oriented`) spanning at least ``min(0.2, min_span)``."""
+    labels, n = ndimage.label(_transverse_oriented(bar.maps.top, bar.axis), structure=_EIGHT)
+    piece_span = min(0.2, bar.min_span)
+    intervals = []
+    for lab, sl in enumerate(ndimage.find_objects(labels), start=1):
+        if bar.span(labels[sl] == lab) + 1e-12 >= piece_span:
+            intervals.append((sl[bar.axis].start, sl[bar.axis].stop - 1))
+    return intervals
+
+
+def _groups(intervals) -> list:
+    """Step 3: the pieces whose column intervals overlap, merged: [lo, hi] lists."""
+    groups = []
+    for lo, hi in sorted(intervals):
+        if groups and lo <= groups[-1][1]:
+            groups[-1][1] = max(groups[-1][1], hi)
+        else:
+            groups.append([lo, hi])
+    return groups
+
+
+def _crossing_bands(bar: _BarView, groups, max_offset) -> list:
+    """Steps 4-5: the bands of columns holding a connected path across the width: the
+    groups that cross on their own, and neighbouring groups that do not (pieces of
+    one crack offset where a longitudinal crack cuts it), joined when at most
+    ``max_offset`` columns apart and crossing together."""
     bands, pending = [], None
     for lo, hi in groups:
-        if crossing(lo, hi) is not None:
+        if bar.crossing(lo, hi) is not None:
             bands.append((lo, hi))
             pending = None
         elif pending is not None and lo - pending[1] - 1 <= max_offset:
-            if crossing(pending[0], hi) is not None:
+            if bar.crossing(pending[0], hi) is not None:
                 bands.append((pending[0], hi))
                 pending = None
             else:
                 pending = [pending[0], hi]
         else:
             pending = [lo, hi]
+    return bands
 
-    # 6. A crossing group may hold several cracks side by side (joined by a blob or a
-    #    short bridge). Its minimal crossing sub-bands (no smaller band inside crosses)
-    #    are picked from the left, each separated from the last one picked by a column
-    #    that is not cracked across (cracked fraction below min_span); the group is
-    #    cut at the least cracked such column between two picked sub-bands.
-    def split(lo, hi):
-        minimal = []
-        for b in range(lo, hi + 1):
-            a = b
-            while a >= lo and crossing(a, b) is None:
-                a -= 1
-            if a >= lo and (a == b or crossing(a, b - 1) is None):
-                minimal.append((a, b))
-        picked = []
-        for a, b in minimal:                       # sorted by their right end
-            if not picked or (cracked_fraction[picked[-1][1] + 1:a] + 1e-12 < min_span).any():
-                picked.append((a, b))
-        if len(picked) < 2:
-            return [crossing(lo, hi)]
-        cuts = [p[1] + 1 + int(np.argmin(cracked_fraction[p[1] + 1:q[0]]))
-                for p, q in zip(picked, picked[1:])]
-        edges = [lo - 1] + cuts + [hi + 1]
-        return [crossing(x + 1, y - 1) for x, y in zip(edges, edges[1:])]
 
-    for lo, hi in bands:
-        found.extend(describe(c) for c in split(lo, hi) if c is not None)
-    return sorted(found, key=lambda c: c["position"])
+def _split(bar: _BarView, lo: int, hi: int) -> list:
+    """Step 6: the cracks of a crossing band [lo, hi]. It may hold several side by
+    side (joined by a blob or a short bridge): its minimal crossing sub-bands (no
+    smaller band inside crosses) are picked from the left, each separated from the
+    last one picked by a column that is not cracked across (cracked fraction below
+    min_span); the band is cut at the least cracked such column between two picked
+    sub-bands. Returns the cracks' images (None for a part that does not cross)."""
+    minimal = []
+    for b in range(lo, hi + 1):
+        a = b
+        while a >= lo and bar.crossing(a, b) is None:
+            a -= 1
+        if a >= lo and (a == b or bar.crossing(a, b - 1) is None):
+            minimal.append((a, b))
+    frac = bar.cracked_fraction
+    picked = []
+    for a, b in minimal:                       # sorted by their right end
+        if not picked or (frac[picked[-1][1] + 1:a] + 1e-12 < bar.min_span).any():
+            picked.append((a, b))
+    if len(picked) < 2:
+        return [bar.crossing(lo, hi)]
+    cuts = [p[1] + 1 + int(np.argmin(frac[p[1] + 1:q[0]])) for p, q in zip(picked, picked[1:])]
+    edges = [lo - 1] + cuts + [hi + 1]
+    return [bar.crossing(x + 1, y - 1) for x, y in zip(edges, edges[1:])]
 
 
 # ------------------------------------------------------------------- measures
@@ -256,19 +283,41 @@ def crack_measures(maps: CrackMaps, *, bar_axis="auto", min_span=0.8, spur_lengt
         A dict of plain floats, ints, lists and None (JSON-ready). Lengths in m, areas
         in m^2. Undefined values (e.g. the spacing of fewer than two cracks) are None.
     """
-    dx = maps.spacing
-    px = dx * dx
-    top, inside = maps.top, maps.inside
     if int(close_gaps) < 0:
         raise ValueError(f"close_gaps must be >= 0, got {close_gaps!r}")
     if transverse_rule not in TRANSVERSE_RULES:
         raise ValueError(f"transverse_rule must be one of {TRANSVERSE_RULES}, got {transverse_rule!r}")
     if close_gaps:
-        padded = np.pad(top, int(close_gaps), mode="reflect")
-        closed = ndimage.binary_closing(padded, structure=_EIGHT, iterations=int(close_gaps))
-        c = int(close_gaps)
-        top = closed[c:-c, c:-c] & inside
-        maps = replace(maps, top=top, column_depth=np.where(top, maps.column_depth, 0.0))
+        maps = _closed(maps, int(close_gaps))
+    out = _map_measures(maps, spur_length, min_clod_pixels)
+    axis = _bar_axis(maps.inside, bar_axis)
+    out["bar_axis"] = axis
+    out.update(_bar_measures(maps, axis, min_span, transverse_rule))
+    out["parameters"] = {"min_span": float(min_span), "transverse_rule": str(transverse_rule),
+                         "spur_length": int(spur_length),
+                         "min_clod_pixels": int(min_clod_pixels),
+                         "close_gaps": int(close_gaps),
+                         "crack_connectivity": 8, "clod_connectivity": 4}
+    return out
+
+
+def _closed(maps: CrackMaps, iterations: int) -> CrackMaps:
+    """The maps with the top map closed (3x3, ``iterations`` times; the image reflected
+    at its edges first), inside the sample; the column depths kept where it is
+    cracked."""
+    padded = np.pad(maps.top, iterations, mode="reflect")
+    closed = ndimage.binary_closing(padded, structure=_EIGHT, iterations=iterations)
+    c = iterations
+    top = closed[c:-c, c:-c] & maps.inside
+    return replace(maps, top=top, column_depth=np.where(top, maps.column_depth, 0.0))
+
+
+def _map_measures(maps: CrackMaps, spur_length, min_clod_pixels) -> dict:
+    """The measures of the top map as an image: areas, crack intensity factor, the
+    skeleton's length, segments and nodes, clods, depths, openings."""
+    dx = maps.spacing
+    px = dx * dx
+    top, inside = maps.top, maps.inside
     n_inside = int(inside.sum())
     n_crack = int(top.sum())
     skel = skeletonize(top, inside)
@@ -276,7 +325,6 @@ def crack_measures(maps: CrackMaps, *, bar_axis="auto", min_span=0.8, spur_lengt
     length = graph["length"]
     n_clods, clod_sizes = count_clods(top, inside, min_pixels=min_clod_pixels)
     depth = maps.column_depth[top]
-
     out = {
         "spacing_m": float(dx),
         "image_shape": [int(s) for s in top.shape],
@@ -307,33 +355,29 @@ def crack_measures(maps: CrackMaps, *, bar_axis="auto", min_span=0.8, spur_lengt
         if len(o):
             out["mean_opening_m"] = float(o.mean())
             out["max_opening_m"] = float(o.max())
-
-    axis = _bar_axis(inside, bar_axis)
-    out["bar_axis"] = axis
-    if axis is None:
-        out.update({"n_transverse_cracks": None, "transverse_crack_positions_m": None,
-                    "transverse_spacing_mean_m": None, "transverse_spacing_ends_m": None,
-                    "bar_length_m": None, "transverse_cracks": None})
-    else:
-        cracks = transverse_cracks(maps, axis=axis, min_span=min_span, rule=transverse_rule)
-        cols = np.nonzero(inside.any(axis=1 - axis))[0]
-        bar_length = float((cols.max() - cols.min() + 1) * dx) if len(cols) else 0.0
-        positions = [c["position"] for c in cracks]
-        n = len(cracks)
-        out.update({
-            "n_transverse_cracks": n,
-            "transverse_crack_positions_m": positions,
-            "transverse_spacing_mean_m": float(np.mean(np.diff(positions))) if n >= 2 else None,
-            "transverse_spacing_ends_m": bar_length / (n + 1),
-            "bar_length_m": bar_length,
-            "transverse_cracks": cracks,
-        })
-    out["parameters"] = {"min_span": float(min_span), "transverse_rule": str(transverse_rule),
-                         "spur_length": int(spur_length),
-                         "min_clod_pixels": int(min_clod_pixels),
-                         "close_gaps": int(close_gaps),
-                         "crack_connectivity": 8, "clod_connectivity": 4}
     return out
+
+
+def _bar_measures(maps: CrackMaps, axis, min_span, rule) -> dict:
+    """The transverse cracks of a bar along image ``axis`` (all None when ``axis`` is
+    None): count, positions, spacings, the bar's length, the cracks."""
+    if axis is None:
+        return {"n_transverse_cracks": None, "transverse_crack_positions_m": None,
+                "transverse_spacing_mean_m": None, "transverse_spacing_ends_m": None,
+                "bar_length_m": None, "transverse_cracks": None}
+    cracks = transverse_cracks(maps, axis=axis, min_span=min_span, rule=rule)
+    cols = np.nonzero(maps.inside.any(axis=1 - axis))[0]
+    bar_length = float((cols.max() - cols.min() + 1) * maps.spacing) if len(cols) else 0.0
+    positions = [c["position"] for c in cracks]
+    n = len(cracks)
+    return {
+        "n_transverse_cracks": n,
+        "transverse_crack_positions_m": positions,
+        "transverse_spacing_mean_m": float(np.mean(np.diff(positions))) if n >= 2 else None,
+        "transverse_spacing_ends_m": bar_length / (n + 1),
+        "bar_length_m": bar_length,
+        "transverse_cracks": cracks,
+    }
 
 
 def summarize(positions, cracked, *, measures=None, **map_kwargs) -> dict:
