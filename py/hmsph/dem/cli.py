@@ -118,15 +118,45 @@ def run(opts: dict, *, progress=say) -> dict:
     scene. Writes to ``opts["out"]``: summary.json, dem_crack_maps.png (top and side
     view), dem_spheres-*.vtk (if ``opts["vtk"]``). Returns the summary dict.
     """
-    O, _, _ = _yade()
-    from hmsph import analysis, materials, plots
+    from hmsph import analysis
     o = dict(DEFAULTS)
     o.update(opts)
+    layout, mat, calib = _lattice(o)       # bad options raise before anything is written
+    out = outputs.make(o["out"])
+    scene, build_s = _scene(layout, mat, calib, o)
+    if progress:
+        progress(_describe(scene, o, build_s))
+    result = shrink(scene, o["shrinkage"], o["duration"], hold=o["hold"], every=o["shrink_every"],
+                    progress=progress, progress_period=o["progress_period"])
+    state = crack_state(scene)
+    maps = crack_maps(scene, state)
+    measures = analysis.crack_measures(maps)
+    summ = summary(scene, result, measures, state=state, extra={"build_time_s": build_s})
+    _write_outputs(out, scene, maps, summ, vtk=o["vtk"])
+    if progress:
+        m = measures
+        progress(f"done: {summ['broken_bonds']} broken bonds, first crack at shrinkage "
+                 f"{summ['first_crack_shrinkage']}, {m['n_transverse_cracks']} transverse cracks, "
+                 f"CIF {m['crack_intensity_factor']:.3f}, crack length "
+                 f"{m['total_crack_length_m']*1e3:.1f} mm; wall {summ['wall_time_s']:.1f} s; "
+                 f"outputs in {out}")
+    return summ
+
+
+def _lattice(o: dict):
+    """The layout, the clay and the calibration of the options ``o`` (SI)."""
+    from hmsph import materials
     layout = bar_layout(o["thickness"], o["spacing"], length=o["length"], width=o["width"])
     mat = materials.werribee_clay(o["gwc"])
     calib = calibrate(mat, o["spacing"], modulus=o["modulus"], mass_scaling=o["density_scale"],
                       timestep_safety=o["timestep_safety"])
-    out = outputs.make(o["out"])
+    return layout, mat, calib
+
+
+def _scene(layout, mat, calib, o: dict):
+    """The bonded bar in a reset scene, with the run's options ``o`` in its
+    parameters; returns (the DemScene, build seconds)."""
+    O, _, _ = _yade()
     O.reset()
     t_build = time.time()
     scene = build_bar(layout, calib, scatter=o["scatter"], seed=o["seed"], damping=o["damping"],
@@ -139,39 +169,36 @@ def run(opts: dict, *, progress=say) -> dict:
                              "material": mat.as_dict(),
                              "base": "one layer of fixed spheres under the bar, unbreakable bonds",
                              "free_faces": "sides and top"})
-    build_s = time.time() - t_build
-    if progress:
-        progress(f"DEM bar {layout.dims['length']*1e3:g} x {layout.dims['width']*1e3:g} x "
-                 f"{layout.dims['thickness']*1e3:g} mm, spacing {layout.spacing*1e3:g} mm: "
-                 f"{layout.n_real} spheres + {layout.n_fixed} fixed, {scene.n_bonds} bonds, "
-                 f"dt {O.dt:.3e} s, {int(math.ceil((o['duration'] + o['hold']) / O.dt))} steps, "
-                 f"{O.numThreads} thread(s) (built in {build_s:.1f} s)")
-    result = shrink(scene, o["shrinkage"], o["duration"], hold=o["hold"], every=o["shrink_every"],
-                    progress=progress, progress_period=o["progress_period"])
-    state = crack_state(scene)
-    maps = crack_maps(scene, state)
-    measures = analysis.crack_measures(maps)
-    summ = summary(scene, result, measures, state=state, extra={"build_time_s": build_s})
+    return scene, time.time() - t_build
+
+
+def _describe(scene, o: dict, build_s: float) -> str:
+    """The line that describes the built bar: size, spheres, bonds, dt, steps, threads."""
+    O, _, _ = _yade()
+    layout = scene.layout
+    return (f"DEM bar {layout.dims['length']*1e3:g} x {layout.dims['width']*1e3:g} x "
+            f"{layout.dims['thickness']*1e3:g} mm, spacing {layout.spacing*1e3:g} mm: "
+            f"{layout.n_real} spheres + {layout.n_fixed} fixed, {scene.n_bonds} bonds, "
+            f"dt {O.dt:.3e} s, {int(math.ceil((o['duration'] + o['hold']) / O.dt))} steps, "
+            f"{O.numThreads} thread(s) (built in {build_s:.1f} s)")
+
+
+def _write_outputs(out, scene, maps, summ: dict, *, vtk: bool) -> None:
+    """summary.json, dem_crack_maps.png and (``vtk``) dem-spheres-*.vtk in ``out``."""
+    from hmsph import plots
     run_summary.save(summ, out / "summary.json")
+    layout, measures = scene.layout, summ["measures"]
     title = (f"DEM (JCFpm), h = {layout.dims['thickness']*1e3:g} mm, dx = {layout.spacing*1e3:g} mm, "
-             f"shrinkage {result['final_shrinkage']:+.3f}: "
+             f"shrinkage {summ['final_shrinkage']:+.3f}: "
              f"{measures.get('n_transverse_cracks')} transverse cracks")
     plots.save_crack_maps(maps, out / "dem_crack_maps.png", title=title,
                           value_label="damage index (broken / initial bonds)")
-    if o["vtk"]:
+    if vtk:
         from yade import export
-        vtk = export.VTKExporter(str(out / "dem"))
-        vtk.exportSpheres(ids=[int(i) for i in scene.ids], what={
+        exporter = export.VTKExporter(str(out / "dem"))
+        exporter.exportSpheres(ids=[int(i) for i in scene.ids], what={
             "damage": "b.state.damageIndex", "brokenBonds": "b.state.nbBrokenBonds",
             "displacement": "b.state.pos - b.state.refPos"})
-    if progress:
-        m = measures
-        progress(f"done: {summ['broken_bonds']} broken bonds, first crack at shrinkage "
-                 f"{summ['first_crack_shrinkage']}, {m['n_transverse_cracks']} transverse cracks, "
-                 f"CIF {m['crack_intensity_factor']:.3f}, crack length "
-                 f"{m['total_crack_length_m']*1e3:.1f} mm; wall {summ['wall_time_s']:.1f} s; "
-                 f"outputs in {out}")
-    return summ
 
 
 def main(argv=None) -> dict:

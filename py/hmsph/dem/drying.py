@@ -8,12 +8,12 @@ import time
 
 import numpy as np
 
-from hmsph.framework import callbacks, checks
+from hmsph.framework import checks
 from hmsph.framework import summary as run_summary
 from hmsph.framework.progress import Clock, eta_s, say
 
 from .defaults import DEFAULTS
-from .scene import DemScene, _yade
+from .scene import DemScene, _yade, run_with
 
 
 class _Shrinkage:
@@ -78,6 +78,24 @@ class _Shrinkage:
         if self.progress is not None and self.clock.due():
             self.progress(self.line())
 
+    def finish(self) -> int:
+        """After the run: the radii at the ramp's value of the end time (the last
+        update may lag by < ``every`` steps), the first cracks if they came in those
+        steps, the last history row. Returns the broken bonds."""
+        O = self.O
+        eps_end = self.eps_at(O.time)
+        f_end = 1.0 + eps_end / 3.0
+        if f_end != self.factor:
+            self.utils.growParticles(f_end / self.factor, updateMass=False, dynamicOnly=True)
+            self.factor, self.eps = f_end, eps_end
+        nb = self.scene.broken_bonds()
+        if nb > 0 and self.first_crack is None:
+            self.first_crack, self.first_crack_time = self.eps, O.time - self.t0
+        if nb > 0 and self.first_top_crack is None:
+            self.check_top()
+        self.history.append([float(O.time - self.t0), float(self.eps), int(nb)])
+        return nb
+
 
 def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
            duration: float = DEFAULTS["duration"], *, hold: float = 0.0,
@@ -100,7 +118,7 @@ def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
     within 20 ``every`` steps), final_shrinkage, broken_bonds, tensile_breaks,
     shear_breaks, history ([t, shrinkage, broken bonds] about every 1 % of the run).
     """
-    O, utils, w = _yade()
+    O, _, _ = _yade()
     if not isinstance(scene, DemScene):
         raise ValueError(f"scene must be a DemScene (from build_bar), got {type(scene).__name__}")
     shrinkage = checks.shrinkage("shrinkage", shrinkage)
@@ -112,32 +130,12 @@ def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
     dt = O.dt
     n_steps = int(math.ceil(t_end / dt - 1e-9))
     ctl = _Shrinkage(scene, shrinkage, duration, t_end, progress, period)
-    runner = w.PyRunner(command=callbacks.register("demShrinkage", ctl), iterPeriod=int(every),
-                        label="demShrinkage")
-    # Before the NewtonIntegrator: radii change between force evaluations.
-    engines = list(O.engines)
-    engines.insert(len(engines) - 1, runner)
-    O.engines = engines
     it0 = O.iter
     wall0 = time.time()
-    try:
-        O.run(n_steps, True)
-    finally:
-        callbacks.unregister("demShrinkage")
-        O.engines = [e for e in O.engines if getattr(e, "label", "") != "demShrinkage"]
+    # Before the NewtonIntegrator: radii change between force evaluations.
+    run_with("demShrinkage", ctl, n_steps, every)
     wall = time.time() - wall0
-    # The last update may lag by < every steps: the final state is the ramp's end.
-    eps_end = ctl.eps_at(O.time)
-    f_end = 1.0 + eps_end / 3.0
-    if f_end != ctl.factor:
-        utils.growParticles(f_end / ctl.factor, updateMass=False, dynamicOnly=True)
-        ctl.factor, ctl.eps = f_end, eps_end
-    nb = scene.broken_bonds()
-    if nb > 0 and ctl.first_crack is None:
-        ctl.first_crack, ctl.first_crack_time = ctl.eps, O.time - ctl.t0
-    if nb > 0 and ctl.first_top_crack is None:
-        ctl.check_top()
-    ctl.history.append([float(O.time - ctl.t0), float(ctl.eps), int(nb)])
+    nb = ctl.finish()
     if progress is not None:
         progress(ctl.line())
     return {

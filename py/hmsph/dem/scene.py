@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hmsph.framework import checks
+from hmsph.framework import callbacks, checks
 
 from .calibration import Calibration
 from .defaults import DEFAULTS
@@ -182,6 +182,8 @@ def _engines(w, damping, threads):
 
 
 def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
+    """The steps of :func:`build_bar` / :func:`build_block`: checks, spheres, engines,
+    the bonding step, the bonds' strengths."""
     O, utils, w = _yade()
     scatter = checks.in_range("scatter", scatter, 0, 1, high_open=False)
     damping = checks.in_range("damping", damping, 0, 1)
@@ -192,7 +194,26 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
                          f"{layout.spacing!r}")
     if len(O.bodies):
         raise ValueError("the scene is not empty: call O.reset() first")
+    ids, base_ids = _spheres(layout, calib)
+    engines, collider, loop, newton = _engines(w, damping, threads)
+    O.engines = engines
+    O.dt = calib.timestep
+    _bonding_step(collider, loop, new_contacts)
+    n_bonds, n_base_bonds = _bond_strengths(calib, base_ids, scatter, seed)
+    return DemScene(layout=layout, calib=calib, ids=ids, base_ids=base_ids,
+                    ref_positions=np.asarray(layout.positions, dtype=float).copy(),
+                    n_bonds=n_bonds, n_base_bonds=n_base_bonds,
+                    law=loop.lawDispatcher.functors[0], newton=newton, collider=collider,
+                    interactions=loop,
+                    parameters={"scatter": scatter, "seed": int(seed), "damping": damping,
+                                "new_contacts": bool(new_contacts),
+                                "threads": None if threads is None else int(threads)})
 
+
+def _spheres(layout, calib):
+    """The JCFpmMat of ``calib`` and the spheres of radius dx/2: free ones at
+    ``layout.positions``, fixed ones at ``layout.base_positions``. Returns their ids."""
+    O, utils, w = _yade()
     mat = w.JCFpmMat(young=calib.jcfpm_young, poisson=calib.jcfpm_poisson,
                      frictionAngle=math.radians(calib.friction_angle_deg),
                      residualFrictionAngle=math.radians(calib.residual_friction_angle_deg),
@@ -208,10 +229,13 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
     base = [utils.sphere(tuple(map(float, p)), R, material=mat, fixed=True, mask=_BASE_MASK)
             for p in layout.base_positions]
     base_ids = np.asarray(O.bodies.append(base) if base else [], dtype=np.int64)
+    return ids, base_ids
 
-    engines, collider, loop, newton = _engines(w, damping, threads)
-    O.engines = engines
-    O.dt = calib.timestep
+
+def _bonding_step(collider, loop, new_contacts):
+    """One step that bonds the touching neighbours, then contact detection back to
+    touching spheres only (and the collider off unless ``new_contacts``)."""
+    O, _, _ = _yade()
     # Bonding step: contacts of touching neighbours found with a 5 % detection margin
     # (axis neighbours at dx; the next, face-diagonal, at 1.41 dx are left out) become
     # JCFpm bonds (cohesiveTresholdIteration=1: only at iteration 0).
@@ -222,6 +246,12 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
     if not new_contacts:
         collider.dead = True
 
+
+def _bond_strengths(calib, base_ids, scatter, seed):
+    """The bonds' strengths: FnMax = sigma_t dx^2 f, FsMax = C dx^2 f with the
+    reproducible factors f of :func:`_bond_factors`; bonds to the base unbreakable.
+    Returns (bonds between free spheres, bonds to the base)."""
+    O, _, _ = _yade()
     is_base = np.zeros(len(O.bodies), dtype=bool)
     is_base[base_ids] = True
     pairs, phys = [], []
@@ -234,6 +264,8 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
     base_bond = is_base[pairs[:, 0]] | is_base[pairs[:, 1]] if len(pairs) else np.zeros(0, bool)
     f = _bond_factors(pairs[~base_bond], scatter, seed)
     k = 0
+    # JCFpm takes FnMax = sig pi min(R)^2; with equal radii this is the calibrated force
+    # already, set again here so that the scatter applies to both.
     for ph, bb in zip(phys, base_bond):
         if bb:  # the base holds (sandpaper): the bar may crack above it, never come off
             ph.FnMax = ph.FsMax = RIGID_BOND_FORCE
@@ -241,17 +273,7 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
             ph.FnMax = calib.bond_tensile_force * f[k]
             ph.FsMax = calib.bond_shear_force * f[k]
             k += 1
-    # JCFpm takes FnMax = sig pi min(R)^2; with equal radii this is the calibrated force
-    # already, set again here so that the scatter applies to both.
-    scene = DemScene(layout=layout, calib=calib, ids=ids, base_ids=base_ids,
-                     ref_positions=np.asarray(layout.positions, dtype=float).copy(),
-                     n_bonds=int((~base_bond).sum()), n_base_bonds=int(base_bond.sum()),
-                     law=loop.lawDispatcher.functors[0], newton=newton, collider=collider,
-                     interactions=loop,
-                     parameters={"scatter": scatter, "seed": int(seed), "damping": damping,
-                                 "new_contacts": bool(new_contacts),
-                                 "threads": None if threads is None else int(threads)})
-    return scene
+    return int((~base_bond).sum()), int(base_bond.sum())
 
 
 def build_bar(layout: BarLayout, calib: Calibration, *, scatter: float = DEFAULTS["scatter"],
@@ -297,3 +319,20 @@ def build_block(cells, calib: Calibration, *, scatter: float = 0.0, seed: int = 
     layout = bar_layout(nz * dx, dx, length=nx * dx, width=ny * dx, base=False)
     return _build(layout, calib, scatter=scatter, seed=seed, damping=damping,
                   new_contacts=False, threads=threads)
+
+
+def run_with(name: str, callback, n_steps: int, every: int = 1) -> None:
+    """Run ``n_steps`` steps (blocking) with a PyRunner ``name`` that calls
+    ``callback`` every ``every`` iterations, placed before the NewtonIntegrator (the
+    last engine: the callback acts between the force evaluation and the motion).
+    The PyRunner and its callback are removed afterwards, also when the run fails."""
+    O, _, w = _yade()
+    runner = w.PyRunner(command=callbacks.register(name, callback), iterPeriod=int(every), label=name)
+    engines = list(O.engines)
+    engines.insert(len(engines) - 1, runner)
+    O.engines = engines
+    try:
+        O.run(int(n_steps), True)
+    finally:
+        callbacks.unregister(name)
+        O.engines = [e for e in O.engines if getattr(e, "label", "") != name]

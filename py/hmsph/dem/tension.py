@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 
-from hmsph.framework import callbacks, checks
+from hmsph.framework import checks
 
 from .calibration import Calibration, calibrate
 from .defaults import DEFAULTS
-from .scene import _yade, build_block
+from .scene import _yade, build_block, run_with
 
 
 class _TensionProbe:
@@ -50,7 +50,7 @@ def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter:
     peak_strain, expected_strain (sigma_t / E_lat), modulus_pa (secant at half the
     peak), lattice_modulus_pa, broken_bonds, time_steps, cells, scatter.
     """
-    O, utils, w = _yade()
+    O, _, _ = _yade()
     calib = calibrate() if calib is None else calib
     if not isinstance(calib, Calibration):
         raise ValueError(f"calib must be a Calibration, got {type(calib).__name__}")
@@ -61,50 +61,49 @@ def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter:
         raise ValueError(f"cells must have nx >= 3 for a tension test, got {cells!r}")
     dx = calib.spacing
     x = scene.ref_positions[:, 0]
-    left = scene.ids[x < x.min() + 0.5 * dx]
-    right = scene.ids[x > x.max() - 0.5 * dx]
     length = float(x.max() - x.min())
-    transit = length / calib.p_wave_speed
-    t_break = ltf * transit
+    t_break = ltf * (length / calib.p_wave_speed)     # load_time_factor p-wave transits
     v = calib.break_strain * length / t_break
-    for i in left:
-        b = O.bodies[int(i)]
-        b.state.blockedDOFs = "xyzXYZ"
-        b.state.vel = (0, 0, 0)
-    for i in right:
-        b = O.bodies[int(i)]
-        b.state.blockedDOFs = "xyzXYZ"
-        b.state.vel = (v, 0, 0)
+    _grip(scene.ids[x < x.min() + 0.5 * dx], 0.0)
+    right = scene.ids[x > x.max() - 0.5 * dx]
+    _grip(right, v)
     probe = _TensionProbe(right, ny * nz * dx * dx, v, length)
-    runner = w.PyRunner(command=callbacks.register("demProbe", probe), iterPeriod=1, label="demProbe")
-    engines = list(O.engines)
-    engines.insert(len(engines) - 1, runner)
-    O.engines = engines
-    n_steps = int(math.ceil(2.0 * t_break / O.dt))
     it0 = O.iter
-    try:
-        O.run(n_steps, True)
-    finally:
-        callbacks.unregister("demProbe")
-        O.engines = [e for e in O.engines if getattr(e, "label", "") != "demProbe"]
+    run_with("demProbe", probe, int(math.ceil(2.0 * t_break / O.dt)))
     sig_t = calib.tensile_strength
-    curve = np.asarray(probe.curve) if probe.curve else np.zeros((0, 2))
-    modulus = None
-    if len(curve):
-        half = curve[curve[:, 1] <= 0.5 * probe.peak]
-        pre = half[half[:, 0] <= probe.peak_strain]
-        if len(pre) and pre[-1, 0] > 0:
-            modulus = float(pre[-1, 1] / pre[-1, 0])
     return {
         "peak_stress_pa": float(probe.peak),
         "tensile_strength_pa": float(sig_t),
         "ratio": float(probe.peak / sig_t),
         "peak_strain": float(probe.peak_strain),
         "expected_strain": float(calib.break_strain),
-        "modulus_pa": modulus,
+        "modulus_pa": _secant_modulus(probe),
         "lattice_modulus_pa": float(calib.lattice_modulus),
         "broken_bonds": scene.broken_bonds(),
         "time_steps": int(O.iter - it0),
         "cells": [int(nx), int(ny), int(nz)],
         "scatter": float(scatter),
     }
+
+
+def _grip(ids, velocity: float) -> None:
+    """Hold the spheres ``ids`` (all degrees of freedom blocked), moving along +x at
+    ``velocity`` [m/s] (0: fixed)."""
+    O, _, _ = _yade()
+    for i in ids:
+        b = O.bodies[int(i)]
+        b.state.blockedDOFs = "xyzXYZ"
+        b.state.vel = (velocity, 0, 0)
+
+
+def _secant_modulus(probe) -> float | None:
+    """The secant modulus [Pa] at half the peak stress, before the peak (None without
+    a curve)."""
+    curve = np.asarray(probe.curve) if probe.curve else np.zeros((0, 2))
+    if not len(curve):
+        return None
+    half = curve[curve[:, 1] <= 0.5 * probe.peak]
+    pre = half[half[:, 0] <= probe.peak_strain]
+    if len(pre) and pre[-1, 0] > 0:
+        return float(pre[-1, 1] / pre[-1, 0])
+    return None
