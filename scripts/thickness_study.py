@@ -202,7 +202,8 @@ def included_rows(paths):
     return list(rows.values())
 
 
-def main(argv=None):
+def argument_parser():
+    """The study's options (unknown ones go to every run)."""
     p = argparse.ArgumentParser(prog="scripts/thickness_study.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", nargs="+", default=THICKNESS_CASES,
                    help=f"cases to run (default: {' '.join(THICKNESS_CASES)}; spacing study: {' '.join(SPACING_CASES)})")
@@ -216,17 +217,17 @@ def main(argv=None):
     p.add_argument("--figure", default=None, help="figure path (default <out>/thickness_study.png)")
     p.add_argument("--include", nargs="+", default=[], metavar="RESULTS_JSON",
                    help="results.json of earlier studies whose rows are tabulated and plotted with these cases")
-    a, extra = p.parse_known_args(argv)
-    out = Path(a.out)
-    try:
-        cases = [(c,) + parse_case(c, a.spacing) for c in a.cases]
-        earlier = included_rows(a.include)
-    except ValueError as e:
-        p.error(str(e))
+    return p
+
+
+def run_cases(cases, a, extra):
+    """Run (or, with --dry-run, print) each case whose summary.json is missing (every
+    case with --redo), one child YADE after the other. Returns (the rows of the cases
+    that have a summary, the cases that failed)."""
     rows, failed = [], []
     yade = child.yade_command(a.yade)
     for case, kind, h, dx in cases:
-        folder = out / case
+        folder = Path(a.out) / case
         cmd = command(yade, kind, h, dx, folder, a.threads, extra)
         if a.dry_run:
             print(" ".join(shlex.quote(c) for c in cmd))
@@ -239,8 +240,20 @@ def main(argv=None):
                 failed.append(case)
                 continue
             say(f"== {case} done in {ran.wall_s:.0f} s")
-        summ = run_summary.load(folder / "summary.json")
-        rows.append(row(case, kind, h, dx, summ))
+        rows.append(row(case, kind, h, dx, run_summary.load(folder / "summary.json")))
+    return rows, failed
+
+
+def main(argv=None):
+    p = argument_parser()
+    a, extra = p.parse_known_args(argv)
+    out = Path(a.out)
+    try:
+        cases = [(c,) + parse_case(c, a.spacing) for c in a.cases]
+        earlier = included_rows(a.include)
+    except ValueError as e:
+        p.error(str(e))
+    rows, failed = run_cases(cases, a, extra)
     if a.dry_run:
         return 0
     now = {r["case"] for r in rows}

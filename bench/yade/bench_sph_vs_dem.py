@@ -58,7 +58,8 @@ from hmsph.framework.progress import say
 # ------------------------------------------------------------------ options
 
 
-def parse_args(argv):
+def argument_parser():
+    """The benchmark's options."""
     p = argparse.ArgumentParser(prog="bench_sph_vs_dem.py", description=__doc__.split("\n\n")[0])
     p.add_argument("--particles", type=int, default=50000, help="bodies per model, virtual SPH particles included (default 50000)")
     p.add_argument("--steps", type=int, default=30, help="timed steps per model (default 30)")
@@ -90,6 +91,13 @@ def parse_args(argv):
                    help="control FIFO of `perf record --control fifo:CTL[,ACK] -D -1`: perf is enabled for the timed "
                         "steps only (see README)")
     p.add_argument("--perf-ack", default=None, help="the ack FIFO given to perf --control, if any")
+    return p
+
+
+def parse_args(argv):
+    """The options, checked (argparse's error and exit status 2 on bad input); the
+    model list expanded to (name, kind, DEM verletDist) and the thread list parsed."""
+    p = argument_parser()
     a = p.parse_args(argv)
     if a.quick:
         a.particles, a.steps, a.warmup = min(a.particles, 4000), min(a.steps, 5), min(a.warmup, 3)
@@ -341,38 +349,73 @@ def engine_name(e):
 
 
 def run_model(spec, args, log):
-    from yade import O, timing
-    import yade.wrapper as w
+    """Build, step and time one model (spec = (name, kind, DEM verletDist)) in the
+    current session; returns its results. The scene is cleared at the end."""
+    from yade import O
     model, kind, verlet = spec
     O.reset()
     gc.collect()
     reset_peak()
     rss0 = trimmed_rss_kb()
+    info, t_build = build_model(kind, verlet, args, log)
+    nb = len(O.bodies)
+    rss_bodies = trimmed_rss_kb()
+    log(f"[{model}] {nb} bodies built in {t_build:.1f} s, RSS +{(rss_bodies - rss0) / 1024:.0f} MiB")
+    first = first_step(kind, args)
+    log(f"[{model}] first step {first['t_first']:.1f} s: {first['n_real']} real of {first['n_total']} "
+        f"interactions, RSS +{(first['rss'] - rss_bodies) / 1024:.0f} MiB")
+    if args.warmup:
+        O.run(args.warmup, True)
+    attempts = timed_windows(model, args, log)
+    best = min(attempts, key=lambda a: a["foreign_load"])
+    if args.timing_stats:
+        from yade import timing
+        timing.stats()
+    res = results(model, kind, info, nb, best, attempts, first, args,
+                  {"start": rss0, "bodies": rss_bodies, "interactions": first["rss"], "end": status_kb("VmRSS")},
+                  t_build)
+    if kind == "sph":
+        se = O.engines[[engine_name(e) for e in O.engines].index("sphStress")]
+        res["sph_state"] = {"nActiveCracks": se.nActiveCracks, "nCracked": se.nCracked, "maxDamage": se.maxDamage,
+                            "shrinkage_progress": O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].progress}
+    # a check that the forces are not trivial
+    f = [O.forces.f(b.id).norm() for b in list(O.bodies)[:: max(1, nb // 2000)]]
+    res["mean_force_N"] = float(np.mean(f))
+    del f
+    res["rss_kB"]["after_clear"] = clear_scene()
+    return res
+
+
+def build_model(kind, verlet, args, log):
+    """The scene of one model; returns (its description, build seconds)."""
     t0 = time.perf_counter()
     if kind == "dem":
         # The DEM spheres have the diameter of the SPH spacing for the same N.
         info = build_dem(args.particles, bar_spacing_for(args.particles), verlet, args, log)
     else:
         info = build_sph(args.particles, args, log)
-    t_build = time.perf_counter() - t0
-    nb = len(O.bodies)
-    rss_bodies = trimmed_rss_kb()
-    log(f"[{model}] {nb} bodies built in {t_build:.1f} s, RSS +{(rss_bodies - rss0) / 1024:.0f} MiB")
+    return info, time.perf_counter() - t0
 
+
+def first_step(kind, args):
+    """Step 1, untimed by the figure of merit: the collider finds the candidate pairs;
+    Ig2/Ip2 make the real interactions. Returns its wall time, the RSS after it and
+    the interactions it made."""
+    from yade import O
     O.timingEnabled = True
-    # Step 1: the collider finds the candidate pairs; Ig2/Ip2 make the real interactions.
     t0 = time.perf_counter()
     O.run(1, True)
     t_first = time.perf_counter() - t0
-    rss_intr = trimmed_rss_kb()
+    rss = trimmed_rss_kb()
     if kind == "sph":
         O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].duration = args.ramp_steps * O.dt
-    n_real1, n_tot1 = O.interactions.countReal(), len(O.interactions)
-    log(f"[{model}] first step {t_first:.1f} s: {n_real1} real of {n_tot1} interactions, "
-        f"RSS +{(rss_intr - rss_bodies) / 1024:.0f} MiB")
-    if args.warmup:
-        O.run(args.warmup, True)
+    return {"t_first": t_first, "rss": rss, "n_real": O.interactions.countReal(), "n_total": len(O.interactions)}
 
+
+def timed_windows(model, args, log):
+    """``--steps`` timed steps, again (up to ``--retries`` times) while other processes
+    used more than ``--max-foreign-load`` cores. Returns every window's measures."""
+    from yade import O, timing
     attempts = []
     for attempt in range(1 + (args.retries if args.max_foreign_load is not None else 0)):
         if args.wait_idle is not None:
@@ -400,16 +443,22 @@ def run_model(spec, args, log):
         if args.max_foreign_load is None or fl <= args.max_foreign_load:
             break
         log(f"[{model}] foreign load above {args.max_foreign_load}: timing again")
-    best = min(attempts, key=lambda a: a["foreign_load"])
-    if args.timing_stats:
-        timing.stats()
+    return attempts
+
+
+def results(model, kind, info, nb, best, attempts, first, args, rss, t_build):
+    """The results of one model from its best timed window: per step, per body and per
+    interaction costs, memory per body and per interaction, the machine's load."""
+    from yade import O
     peak_scene = status_kb("VmHWM")
     steps = args.steps
     eng = best["engines"]
     il = eng["interactions"]["time_s"] / steps
     pair = il + (eng["sphStress"]["time_s"] / steps if kind == "sph" else 0.0)
     sph_stress = eng["sphStress"]["time_s"] / steps if kind == "sph" else None
-    res = {
+    rss0, rss_bodies, rss_intr = rss["start"], rss["bodies"], rss["interactions"]
+    n_real1, n_tot1 = first["n_real"], first["n_total"]
+    return {
         "model": model, "kind": kind, "info": info, "bodies": nb,
         "interactions_real": best["n_real"], "interactions_real_range": best["n_real_range"],
         "interactions_total": best["n_total"],
@@ -425,35 +474,31 @@ def run_model(spec, args, log):
         "interaction_loop_ns_per_real": il / best["n_real"] * 1e9,
         "stress_engine_ns_per_real": sph_stress / best["n_real"] * 1e9 if sph_stress is not None else None,
         "step_ns_per_body": best["wall"] / steps / nb * 1e9,
-        "rss_kB": {"start": rss0, "bodies": rss_bodies, "interactions": rss_intr, "end": status_kb("VmRSS")},
+        "rss_kB": dict(rss),
         "bytes_per_body": (rss_bodies - rss0) * 1024 / nb,
         "bytes_per_interaction_real": (rss_intr - rss_bodies) * 1024 / n_real1,
         "bytes_per_interaction_total": (rss_intr - rss_bodies) * 1024 / n_tot1,
         "interactions_at_first_step": {"real": n_real1, "total": n_tot1},
         "peak_scene_kB": peak_scene, "peak_scene_increase_kB": peak_scene - rss0,
         "peak_process_kB": peak_rss_kb(),
-        "first_step_s": t_first, "build_s": t_build,
+        "first_step_s": first["t_first"], "build_s": t_build,
         "foreign_load_cores": best["foreign_load"], "loadavg_before": best["load_before"],
         "loadavg_after": best["load_after"], "self_cpu_s": best["self_cpu"],
         "attempts": [{"wall_per_step_s": a["wall"] / steps, "foreign_load": a["foreign_load"]} for a in attempts],
     }
-    if kind == "sph":
-        se = O.engines[[engine_name(e) for e in O.engines].index("sphStress")]
-        res["sph_state"] = {"nActiveCracks": se.nActiveCracks, "nCracked": se.nCracked, "maxDamage": se.maxDamage,
-                            "shrinkage_progress": O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].progress}
-    # a check that the forces are not trivial
-    f = [O.forces.f(b.id).norm() for b in list(O.bodies)[:: max(1, nb // 2000)]]
-    res["mean_force_N"] = float(np.mean(f))
-    del f
-    # O.reset() alone does not free the scene's interactions in YADE 2023.02a (the RSS
-    # stays): clear them and the bodies first, so the next scene starts from a clean heap.
+
+
+def clear_scene():
+    """Free the scene; returns the RSS after it [kB]. O.reset() alone does not free
+    the scene's interactions in YADE 2023.02a (the RSS stays): clear them and the
+    bodies first, so the next scene starts from a clean heap."""
+    from yade import O
     O.interactions.clear()
     O.bodies.clear()
     O.engines = []
     O.reset()
     gc.collect()
-    res["rss_kB"]["after_clear"] = trimmed_rss_kb()
-    return res
+    return trimmed_rss_kb()
 
 
 # ------------------------------------------------------------------ output

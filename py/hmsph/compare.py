@@ -474,7 +474,15 @@ def markdown(rows: list, results: dict, opts: dict, *, live: bool) -> str:
     for r in rows:
         label = r["label"] + (f" [{r['unit']}]" if r["unit"] else "")
         lines.append(f"| {label} | {_fmt(r['SPH'], r['format'])} | {_fmt(r['DEM'], r['format'])} |")
-    lines += ["", "Notes:"]
+    lines += ["", "Notes:"] + _notes(results, live)
+    lines.append("")
+    return "\n".join(lines)
+
+
+def _notes(results: dict, live: bool) -> list:
+    """The notes under the table: how the maps were measured, the crack rules, the
+    machine's load, each model's cracks and counts, failures."""
+    lines = []
     lines.append("- Crack maps rebuilt from each run's outputs and measured with the same "
                  "`hmsph.analysis.crack_measures` (doc/analysis.md). Crack rules: SPH "
                  + _crack_rule_text(results["SPH"]) + "; DEM: " + dem.CRACK_RULE + ".")
@@ -509,8 +517,7 @@ def markdown(rows: list, results: dict, opts: dict, *, live: bool) -> str:
         elif r.measures_match_saved is False:
             lines.append(f"- {m}: the measures above differ from those in the run's own summary.json "
                          "(written by another version of hmsph.analysis).")
-    lines.append("")
-    return "\n".join(lines)
+    return lines
 
 
 def _crack_rule_text(r: ModelResult) -> str:

@@ -518,10 +518,10 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
     (:data:`hmsph.framework.summary.SCHEMA`): model, sample, particles,
     fixed_particles, interactions, time_steps, dt_s, simulated_time_s, wall_time_s,
     peak_memory_mb, first_crack_shrinkage, final_shrinkage; then full_fractures,
-    measures, parameters and the ``sph`` details."""
+    measures, parameters (:func:`_parameters`) and the ``sph`` details
+    (:func:`_sph_details`)."""
     O, _ = _yade()
-    s, c, st = r.setup, r.controller, r.stress
-    m, m0 = s.material, s.base_material
+    s, c = r.setup, r.controller
     steps = int((O.iter if c.end_iter is None else c.end_iter) - c.it0)
     sim = float((O.time if c.end_time is None else c.end_time) - c.t0)
     wall = float((c.wall_end or time.time()) - c.clock.wall0)
@@ -529,6 +529,27 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
     sample.update({"footprint_m": [float(v) for v in s.sample.footprint],
                    "base": "three layers of fixed virtual particles, three spacings beyond the footprint",
                    "free_faces": "sides and top"})
+    params = _parameters(r)
+    out = run_summary.shared(
+        model="SPH", sample=sample, particles=s.sample.n_real, fixed_particles=s.sample.n_virtual,
+        interactions=O.interactions.countReal(), time_steps=steps,
+        dt_s=sim / steps if steps else O.dt, simulated_time_s=sim, wall_time_s=wall,
+        first_crack_shrinkage=c.first_crack, final_shrinkage=c.shrinkage())
+    out.update({
+        "full_fractures": int(r.stress.nFullyFractured),
+        "measures": measures,
+        "parameters": params,
+        "sph": _sph_details(r, fields),
+    })
+    return out
+
+
+def _parameters(r: Run) -> dict:
+    """The summary's ``parameters``: the options, and what the run made of them (the
+    material, the mass scaling, the loading, the crack rule, the plugin's material
+    settings, threads, derived speeds and lengths)."""
+    s = r.setup
+    m, m0 = s.material, s.base_material
     params = {k: v for k, v in s.opts.items()}
     params.update({
         "material": m0.as_dict(),
@@ -546,36 +567,32 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
         "characteristic_length_m": m.characteristic_length,
         "first_crack_strain_theory": 3 * m.first_crack_strain,
     })
-    n_cracked = int(cracked(fields, s.opts["crack_threshold"]).sum())
-    out = run_summary.shared(
-        model="SPH", sample=sample, particles=s.sample.n_real, fixed_particles=s.sample.n_virtual,
-        interactions=O.interactions.countReal(), time_steps=steps,
-        dt_s=sim / steps if steps else O.dt, simulated_time_s=sim, wall_time_s=wall,
-        first_crack_shrinkage=c.first_crack, final_shrinkage=c.shrinkage())
-    out.update({
-        "full_fractures": int(st.nFullyFractured),
-        "measures": measures,
-        "parameters": params,
-        "sph": {
-            "cracked_particles_any_damage": int(np.count_nonzero(np.asarray(fields["maxDamage"]) > 0)),
-            "cracked_particles_rule": n_cracked,
-            "active_cracks": int(st.nActiveCracks),
-            "crack_initiations": int(st.nInitiations),
-            "full_fracture_events": int(st.nFullFractures),
-            "severed_pairs": int(st.nSevered),
-            "solver_failures": int(st.nSolverFailures),
-            "max_damage_now": float(st.maxDamage),
-            "first_crack_time_s": c.first_crack_time,
-            "first_full_fracture_shrinkage": c.first_full,
-            "dt_last_s": float(O.dt),
-            "build_time_s": r.build_time_s,
-            "history_columns": ["t_s", "shrinkage", "cracked", "active", "fully_fractured", "max_damage"],
-            "history": c.history,
-            "timings_s": r.timings,
-            "plugin": r.plugin,
-        },
-    })
-    return out
+    return params
+
+
+def _sph_details(r: Run, fields: dict) -> dict:
+    """The summary's ``sph`` entry: the stress engine's crack counters, the
+    controller's first cracks and history, timings, the plugin's provenance."""
+    O, _ = _yade()
+    c, st = r.controller, r.stress
+    return {
+        "cracked_particles_any_damage": int(np.count_nonzero(np.asarray(fields["maxDamage"]) > 0)),
+        "cracked_particles_rule": int(cracked(fields, r.setup.opts["crack_threshold"]).sum()),
+        "active_cracks": int(st.nActiveCracks),
+        "crack_initiations": int(st.nInitiations),
+        "full_fracture_events": int(st.nFullFractures),
+        "severed_pairs": int(st.nSevered),
+        "solver_failures": int(st.nSolverFailures),
+        "max_damage_now": float(st.maxDamage),
+        "first_crack_time_s": c.first_crack_time,
+        "first_full_fracture_shrinkage": c.first_full,
+        "dt_last_s": float(O.dt),
+        "build_time_s": r.build_time_s,
+        "history_columns": ["t_s", "shrinkage", "cracked", "active", "fully_fractured", "max_damage"],
+        "history": c.history,
+        "timings_s": r.timings,
+        "plugin": r.plugin,
+    }
 
 
 def finish(r: Run, *, progress=say) -> dict:
