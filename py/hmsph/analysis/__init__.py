@@ -1,7 +1,8 @@
 """Crack maps and CIAS-style crack measures from particle data (doc/analysis.md).
 
 Works on any particle set -- the SPH lattice, a DEM packing -- given particle centres
-and a per-particle crack indicator. Pure numpy + scipy.ndimage; no YADE.
+and a per-particle crack indicator. numpy, scipy.ndimage and scikit-image (connected
+components and their regions); no YADE.
 
 Pipeline:
 

@@ -9,9 +9,9 @@ import numpy as np
 from scipy import ndimage
 
 from .maps import CrackMaps, crack_maps
-from .skeleton import _EIGHT, skeleton_graph, skeletonize
+from skimage.measure import regionprops
 
-_FOUR = ndimage.generate_binary_structure(2, 1)
+from .skeleton import _EIGHT, components, skeleton_graph, skeletonize
 
 
 def count_clods(top, inside, *, min_pixels=1):
@@ -19,7 +19,7 @@ def count_clods(top, inside, *, min_pixels=1):
     8-connected crack line separates them). Returns (count, areas in pixels) of the
     regions with at least ``min_pixels`` pixels."""
     intact = np.asarray(inside, dtype=bool) & ~np.asarray(top, dtype=bool)
-    labels, n = ndimage.label(intact, structure=_FOUR)
+    labels, n = components(intact, connectivity=1)
     sizes = np.bincount(labels.ravel(), minlength=n + 1)[1:]
     sizes = sizes[sizes >= min_pixels]
     return int(len(sizes)), sizes
@@ -162,12 +162,12 @@ class _BarView:
         """Step 4: the 8-connected component of the whole top map restricted to the
         columns [lo, hi] with the most rows, if it spans ``min_span`` of the width (a
         boolean image of the map's shape), else None."""
-        blab, bn = ndimage.label(self.img[lo:hi + 1], structure=_EIGHT)
+        blab, bn = components(self.img[lo:hi + 1])
         if bn == 0:
             return None
         rows = np.zeros(bn + 1, dtype=int)
-        for lab, sl in enumerate(ndimage.find_objects(blab), start=1):
-            rows[lab] = np.count_nonzero((blab[sl] == lab).any(axis=0))
+        for region in regionprops(blab):       # rows across the bar each component has
+            rows[region.label] = np.unique(region.coords[:, 1]).size
         lab = int(np.argmax(rows))
         if rows[lab] / self.rows_total + 1e-12 < self.min_span:
             return None
@@ -179,7 +179,7 @@ class _BarView:
 def _spanning_components(bar: _BarView) -> list:
     """``rule="components"``: the 8-connected components of the whole top map that
     span ``min_span`` of the width, in label order."""
-    labels, n = ndimage.label(bar.maps.top, structure=_EIGHT)
+    labels, n = components(bar.maps.top)
     comps = (labels == lab for lab in range(1, n + 1))
     return [comp for comp in comps if bar.span(comp) + 1e-12 >= bar.min_span]
 
@@ -188,12 +188,14 @@ def _piece_intervals(bar: _BarView) -> list:
     """Steps 1-2: the column intervals (first, last) along the bar of the pieces of
     crack running across it -- 8-connected components of the oriented crack pixels
     (:func:`_transverse_oriented`) spanning at least ``min(0.2, min_span)``."""
-    labels, n = ndimage.label(_transverse_oriented(bar.maps.top, bar.axis), structure=_EIGHT)
+    labels, _ = components(_transverse_oriented(bar.maps.top, bar.axis))
     piece_span = min(0.2, bar.min_span)
     intervals = []
-    for lab, sl in enumerate(ndimage.find_objects(labels), start=1):
-        if bar.span(labels[sl] == lab) + 1e-12 >= piece_span:
-            intervals.append((sl[bar.axis].start, sl[bar.axis].stop - 1))
+    for region in regionprops(labels):
+        rows = np.unique(region.coords[:, 1 - bar.axis]).size   # rows across the bar it covers
+        if rows / bar.rows_total + 1e-12 >= piece_span:
+            along = region.coords[:, bar.axis]
+            intervals.append((int(along.min()), int(along.max())))
     return intervals
 
 

@@ -8,12 +8,33 @@ import numpy as np
 from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
+from skimage.measure import label as _label
 
+#: The 3 x 3 structuring element: the 8-neighbourhood of a pixel.
 _EIGHT = ndimage.generate_binary_structure(2, 2)
 
 
+def components(image, connectivity: int = 2):
+    """Connected components of a boolean image (scikit-image's ``measure.label``):
+    ``(labels, n)``, labels 1..n numbered in raster order, 0 outside; connectivity 1
+    links 4-neighbours, 2 (default) 8-neighbours."""
+    labels, n = _label(np.asarray(image, dtype=bool), connectivity=connectivity, background=0,
+                       return_num=True)
+    return labels, int(n)
+
+
 def _zhang_suen(img: np.ndarray) -> np.ndarray:
-    """Zhang & Suen (1984) thinning of a boolean image (8-connected result)."""
+    """Zhang & Suen (1984) thinning of a boolean image (8-connected result).
+
+    Ours, not ``skimage.morphology.skeletonize``: scikit-image's thinning (0.19, its
+    Zhang and its Lee method) keeps the end pixels of a band (a band 2 pixels wide and
+    10 long thins to 10 pixels there, to 8 here), thins a band 3 or 4 pixels wide to
+    a line that steps between two rows, and leaves 2 pixels of a 2 x 2 blob (0 here, then
+    one from :func:`_keep_lost_components`). The skeleton's length and the tip
+    correction of :func:`skeleton_graph` rest on this thinning: with scikit-image's,
+    the measures of the tests' known fields change (total_crack_length of a
+    longitudinal crack, 226 mm, becomes 230.8 mm) and a small blob's skeleton is no
+    longer one pixel."""
     p = np.pad(img.astype(np.uint8), 1)
     while True:
         changed = False
@@ -105,25 +126,24 @@ def skeletonize(image, inside=None) -> np.ndarray:
     ext = big.copy()
     ext[pi, pj] = src
     skel = _remove_corners(_zhang_suen(ext))
-    # Keep components that thinning erased.
-    labels, n = ndimage.label(ext, structure=_EIGHT)
-    if n:
-        kept = np.bincount(labels[skel], minlength=n + 1)
-        lost = np.nonzero(kept[1:] == 0)[0] + 1
-        if len(lost):
-            edt = ndimage.distance_transform_edt(ext)
-            for pos in ndimage.maximum_position(edt, labels, lost):
-                skel[pos] = True
+    _keep_lost_components(skel, ext)           # components that thinning erased
     skel = skel[margin:-margin, margin:-margin] & inside
-    # A crack cut off from its skeleton by the crop keeps one pixel too.
-    labels, n = ndimage.label(img, structure=_EIGHT)
+    _keep_lost_components(skel, img)           # cracks cut off from their skeleton by the crop
+    return skel
+
+
+def _keep_lost_components(skel, image) -> None:
+    """Give each 8-connected crack of ``image`` that has no skeleton pixel in ``skel``
+    its most interior pixel (largest distance to the crack's edge), in place."""
+    labels, n = components(image)
+    if not n:
+        return
     kept = np.bincount(labels[skel], minlength=n + 1)
     lost = np.nonzero(kept[1:] == 0)[0] + 1
     if len(lost):
-        edt = ndimage.distance_transform_edt(img)
+        edt = ndimage.distance_transform_edt(image)
         for pos in ndimage.maximum_position(edt, labels, lost):
             skel[pos] = True
-    return skel
 
 
 _STEPS4 = ((0, 1), (1, 0))           # E, S: each 4-edge once
@@ -165,7 +185,7 @@ def _graph(skel, inside):
     junction = skel & (deg >= 3)
     end = skel & (deg == 1)
     isolated = skel & (deg == 0)
-    jlab, n_junctions = ndimage.label(junction, structure=_EIGHT)
+    jlab, n_junctions = components(junction)
 
     # Segments: connected components of the non-junction skeleton pixels, connected
     # through the graph's edges (not plain 8-connectivity, which would join two arms
