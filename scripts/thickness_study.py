@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Thickness and spacing studies of the desiccation runs (issue 5 part 5).
+"""Thickness and spacing studies of the desiccation runs.
 
 Runs scripts/werribee.py and scripts/disc.py one after the other, each in its own YADE
 process, then plots crack count and crack spacing against thickness:

@@ -1,4 +1,4 @@
-"""Benchmark of issue 4: one Fracturing-SPH pair against one YADE DEM contact, per step.
+"""Benchmark: one Fracturing-SPH pair against one YADE DEM contact, per step.
 
 Run inside YADE with the hmsph plugin (see bench/yade/README.md)::
 
@@ -619,7 +619,7 @@ def main(argv):
     def log(msg):
         say("[bench] " + msg)
 
-    doc = {"benchmark": "SPH pair vs DEM contact (issue 4)", "date": datetime.datetime.now().isoformat(timespec="seconds"),
+    doc = {"benchmark": "SPH pair vs DEM contact", "date": datetime.datetime.now().isoformat(timespec="seconds"),
            "machine": machine(), "command": " ".join(["yade", "-x", "bench_sph_vs_dem.py"] + argv),
            "settings": {k: v for k, v in vars(args).items() if k not in ("json", "markdown")}}
     if args.threads:

@@ -1,11 +1,11 @@
-"""Materials for the desiccation tests (method.md section 5), in SI units.
+"""Materials for the desiccation tests, in SI units (the method: doc/physics.md).
 
 - Werribee clay (bar tests) from its gravimetric water content GWC [%], with the
   empirical laws of Tran et al. (2020), the paper's eqs. 10a-c:
   E = 1256 exp(-0.1029 GWC) MPa, G_I = 3063 exp(-0.1469 GWC) N/m,
   sig_t = 5331.9 exp(-0.111 GWC) kPa; phi = 30 deg, nu = 0.3, C = sig_t, G_II = G_I.
 - The disc material of Rodriguez et al. (2007): E = 4 MPa, nu = 0.2, sig_t = 4 kPa,
-  G_I = 0.4 N/m; C = sig_t, G_II = G_I, phi = 30 deg (method.md's choice: the paper
+  G_I = 0.4 N/m; C = sig_t, G_II = G_I, phi = 30 deg (a choice made here: the paper
   gives nothing else), and the disc's shrinkage profile, 2 % at the top layer to 1 % at
   the bottom.
 
@@ -144,7 +144,8 @@ class Material:
     @property
     def first_crack_strain(self) -> float:
         """|eps| = sig_t (1 - nu) / E [-]: the restrained shrinkage strain (uniaxial
-        restraint along a bar) at which a layer first cracks (method.md section 7)."""
+        restraint along a bar) at which a layer first cracks: the layer's stress
+        E eps / (1 - nu) reaches sig_t."""
         return first_crack_strain(self.tensile_strength, self.young, self.poisson)
 
     def with_density(self, density: float) -> "Material":
@@ -232,7 +233,7 @@ def gwc_from_shrinkage(volumetric_strain, gwc0: float = 80.0, gs: float = GS_WER
     following this at their shrinkage limit (air entry), where the volume stops
     changing while water keeps leaving; the relation then overestimates drying.
 
-    A run that ramps the eigenstrain at a constant rate r (method.md section 5) has
+    A run that ramps the eigenstrain at a constant rate r (as :mod:`hmsph.runs` does) has
     eps_v(t) = r t, so ``gwc_from_shrinkage(r * t)`` is the water content against time.
 
     Args:
@@ -263,7 +264,8 @@ def werribee_clay_at_shrinkage(volumetric_strain: float, gwc0: float = 80.0) -> 
 
 def disc_material(*, gwc_for_density: float = 80.0, density: float | None = None) -> Material:
     """The disc material of Rodriguez et al. (2007): E = 4 MPa, nu = 0.2,
-    sig_t = 4 kPa, G_I = 0.4 N/m; C = sig_t, G_II = G_I, phi = 30 deg (method.md).
+    sig_t = 4 kPa, G_I = 0.4 N/m; C = sig_t, G_II = G_I, phi = 30 deg (C, G_II and
+    phi are choices made here: the paper gives nothing else).
 
     Density: not given by the paper. By default the saturated-slurry density at
     ``gwc_for_density`` = 80 % with Gs = 2.7 (1538.0 kg/m^3, as for the bars);

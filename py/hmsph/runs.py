@@ -8,14 +8,15 @@ interactive session) -> :func:`finish` (crack maps, PNG, ``fields.npz``,
 ``summary.json``). :func:`run` does all of it; :func:`main` is the command line
 (``yade-batch`` table defaults, one-line errors, re-exec of YADE for more threads).
 
-Loading (method.md section 5): the real particles take an imposed volumetric
-eigenstrain ramped linearly in time from 0 over ``duration`` (then held for ``hold``),
-through :class:`SphShrinkageEngine` -- ``uniform`` at ``shrinkage`` for the bar,
-``linear`` over height from ``top_shrinkage`` at the top layer to ``bottom_shrinkage``
-at the bottom layer for the disc. The base is fixed by three layers of virtual particles;
-all other faces are free. Local (Cundall) damping in NewtonIntegrator makes the run
-quasi-static; ``density_scale`` multiplies the density (mass scaling, stated in the
-summary): dt grows by its square root, and so does every simulated time.
+Loading (the method: doc/physics.md; the runs: doc/werribee.md): the real particles
+take an imposed volumetric eigenstrain ramped linearly in time from 0 over
+``duration`` (then held for ``hold``), through :class:`SphShrinkageEngine` --
+``uniform`` at ``shrinkage`` for the bar, ``linear`` over height from
+``top_shrinkage`` at the top layer to ``bottom_shrinkage`` at the bottom layer for the
+disc. The base is fixed by three layers of virtual particles; all other faces are
+free. Local (Cundall) damping in NewtonIntegrator makes the run quasi-static;
+``density_scale`` multiplies the density (mass scaling, stated in the summary): dt
+grows by its square root, and so does every simulated time.
 
 Crack rule of the maps and measures: a particle is *cracked* when its largest damage so
 far exceeds ``crack_threshold`` or it fractured fully at least once

@@ -4,8 +4,8 @@ Everything is in SI units: lengths in metres, positions in metres. A builder ret
 :class:`Sample` holding plain numpy arrays; it imports no YADE (a later step turns the
 positions into YADE bodies).
 
-Lattice (method.md section 6)
------------------------------
+Lattice
+-------
 Particles sit at the centres of the cells of a regular cubic lattice of spacing ``dx``.
 Real particles fill the sample; three layers of virtual (boundary) particles lie under
 the base (z < 0) and reach three spacings beyond the footprint on every side.
@@ -254,7 +254,7 @@ def _block(xs, ys, zs) -> np.ndarray:
 
 def werribee_bar(length: float = 0.25, width: float = 0.03, thickness: float = 0.016,
                  spacing: float = 0.001, *, max_particles: int | None = None) -> Sample:
-    """The Werribee clay bar of method.md section 6, as particle arrays.
+    """The Werribee clay bar of the bar tests (doc/werribee.md), as particle arrays.
 
     Args:
         length: bar length L along x [m] (paper: 0.25).
@@ -307,7 +307,7 @@ def werribee_bar(length: float = 0.25, width: float = 0.03, thickness: float = 0
 
 def disc(diameter: float = 0.064, thickness: float = 0.008, spacing: float = 0.001, *,
          max_particles: int | None = None) -> Sample:
-    """The disc of method.md section 6 (Rodriguez et al. 2007), as particle arrays.
+    """The disc of the disc tests (Rodriguez et al. 2007), as particle arrays.
 
     The axis is the z axis through the origin, the base at z = 0. Real particles are the
     cell centres of a square lattice (``grid_count(D, dx)`` cells per side, centred on

@@ -1,8 +1,8 @@
-"""Materials: the numbers of method.md section 5.
+"""Materials: the numbers the method quotes for them (doc/physics.md).
 
-Each method.md value is quoted to two significant figures, so it is checked to half a
-unit of its last digit (e.g. E "about 0.33 MPa" -> |E - 0.33 MPa| <= 0.005 MPa), and the
-formulas themselves are checked to round-off.
+Each quoted value has two significant figures, so it is checked to half a unit of its
+last digit (e.g. E "about 0.33 MPa" -> |E - 0.33 MPa| <= 0.005 MPa), and the formulas
+themselves are checked to round-off.
 """
 
 import json
@@ -55,7 +55,7 @@ def test_derived_quantities_formulas():
         E * m.G_I / m.tensile_strength ** 2)
     assert mat.first_crack_strain(m.tensile_strength, E, nu) == pytest.approx(
         m.tensile_strength * (1 - nu) / E)
-    # Time step scale of method.md: dt ~ 4e-5 s at 2 mm spacing (h = 1.3 dx, CFL 0.25).
+    # The method's time step scale: dt ~ 4e-5 s at 2 mm spacing (h = 1.3 dx, CFL 0.25).
     dt = 0.25 * 1.3 * 0.002 / m.p_wave_speed
     assert 3e-5 < dt < 5e-5
 

@@ -1,4 +1,4 @@
-"""Sample builders: the paper's particle counts (method.md section 6), the lattice
+"""Sample builders: the paper's particle counts, the lattice
 geometry, and bad input."""
 
 import math

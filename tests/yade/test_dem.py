@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "dem_werribee.py"
 CLAY = materials.werribee_clay(80)
 
-#: The keys the SPH script's summary.json shares (issue 6's compare script reads them).
+#: The keys the SPH script's summary.json shares (scripts/compare.py reads them).
 SCHEMA = {
     "model": str, "sample": dict, "particles": int, "fixed_particles": int,
     "interactions": int, "time_steps": int, "dt_s": float, "simulated_time_s": float,

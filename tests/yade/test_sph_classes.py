@@ -1,5 +1,5 @@
 """The plugin's YADE classes: construction, attributes, errors, saving and loading,
-determinism (issues 2 and 4)."""
+determinism."""
 import math
 import os
 import subprocess

@@ -1,4 +1,4 @@
-"""Shrinkage driver, virtual boundary particles, time stepper, VTK writer, colours (issue 4)."""
+"""Shrinkage driver, virtual boundary particles, time stepper, VTK writer, colours."""
 import math
 import xml.etree.ElementTree as ET
 

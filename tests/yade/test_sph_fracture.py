@@ -1,4 +1,4 @@
-"""Fracture of SPH particles in YADE: a notched bar pulled apart (issue 4).
+"""Fracture of SPH particles in YADE: a notched bar pulled apart.
 
 The bar cracks at the notch, perpendicular to the load, and the energy its cracks
 dissipate per unit crack area is G_I within 15 %, at two particle spacings: the

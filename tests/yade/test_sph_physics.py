@@ -1,4 +1,4 @@
-"""The SPH particles in YADE against analytic values (issue 4).
+"""The SPH particles in YADE against analytic values.
 
 Each test states its tolerance; the reasons for each are in doc/validation.md."""
 import math
