@@ -22,3 +22,6 @@ One module, one job:
 
 None of them imports YADE when loaded.
 """
+
+from hmsph.framework import (batch, callbacks, checks, child, memory, outputs, progress,  # noqa: F401
+                             summary, threads)
