@@ -230,7 +230,8 @@ def machine():
         for line in out.splitlines():
             if line.startswith("Model name:"):
                 model = line.split(":", 1)[1].strip()
-        fam = [l.split(":", 1)[1].strip() for l in out.splitlines() if l.startswith(("CPU family:", "Model:"))]
+        fam = [line.split(":", 1)[1].strip() for line in out.splitlines()
+               if line.startswith(("CPU family:", "Model:"))]
         if fam:
             model += " (family/model " + "/".join(fam) + ")"
     except OSError:
@@ -438,7 +439,8 @@ def timed_windows(model, args, log):
         attempts.append(dict(wall=wall, foreign_load=fl, load_before=load_before, load_after=os.getloadavg(),
                              engines=eng, n_real=(n_real_a + n_real_b) / 2, n_real_range=(n_real_a, n_real_b),
                              n_total=(n_tot_a + n_tot_b) / 2, self_cpu=s1[2] - s0[2]))
-        log(f"[{model}] timed {args.steps} steps: {wall / args.steps * 1e3:.1f} ms/step, foreign load {fl:.2f} cores, "
+        log(f"[{model}] timed {args.steps} steps: {wall / args.steps * 1e3:.1f} ms/step, "
+            f"foreign load {fl:.2f} cores, "
             f"loadavg {load_before[0]:.2f} -> {attempts[-1]['load_after'][0]:.2f}")
         if args.max_foreign_load is None or fl <= args.max_foreign_load:
             break
@@ -521,16 +523,19 @@ def markdown(runs):
             pair = f"{x['pair_ns_per_real']:.0f} ({x['pair_ns_per_total']:.0f})"
             if x["kind"] == "sph":
                 label = "SPH"
-                pair += f" = IL {x['interaction_loop_ns_per_real']:.0f} + stress {x['stress_engine_ns_per_real']:.0f}"
+                pair += (f" = IL {x['interaction_loop_ns_per_real']:.0f}"
+                         f" + stress {x['stress_engine_ns_per_real']:.0f}")
             else:
                 label = f"DEM (verlet {x['info']['verletDist']:g})"
             ratio = x.get("ratio_sph_dem_per_real")
             out.append(
                 f"| {run['particles']:,} | {run['threads']} | {label} | {x['bodies']:,} | "
-                f"{x['interactions_real']:,.0f} / {x['interactions_total']:,.0f} | {x['wall_per_step_s'] * 1e3:.1f} | "
+                f"{x['interactions_real']:,.0f} / {x['interactions_total']:,.0f} | "
+                f"{x['wall_per_step_s'] * 1e3:.1f} | "
                 f"{x['steps_per_s']:.2f} | {pair} | {'' if ratio is None else '%.2f' % ratio} | "
                 f"{x['bytes_per_interaction_real']:.0f} ({x['bytes_per_interaction_total']:.0f}) | "
-                f"{fmt_mem(x['peak_scene_kB'])} (+{fmt_mem(x['peak_scene_increase_kB'])}) | {x['foreign_load_cores']:.2f} |")
+                f"{fmt_mem(x['peak_scene_kB'])} (+{fmt_mem(x['peak_scene_increase_kB'])}) | "
+                f"{x['foreign_load_cores']:.2f} |")
     return "\n".join(out)
 
 
@@ -568,8 +573,9 @@ def session(args, log):
             ratio = q if ratio is None else ratio
             r["ratio_sph_dem_per_real"] = q
             r["ratio_sph_dem_per_total"] = results["sph"]["pair_ns_per_total"] / r["pair_ns_per_total"]
-            log(f"SPH/{name} (verletDist {r['info']['verletDist']}) cost per real interaction: {q:.2f}; memory per real "
-                f"interaction {results['sph']['bytes_per_interaction_real']:.0f} B vs {r['bytes_per_interaction_real']:.0f} B")
+            log(f"SPH/{name} (verletDist {r['info']['verletDist']}) cost per real interaction: {q:.2f}; "
+                f"memory per real interaction {results['sph']['bytes_per_interaction_real']:.0f} B vs "
+                f"{r['bytes_per_interaction_real']:.0f} B")
     return {"particles": args.particles, "threads": O.numThreads, "results": results, "ratio_sph_dem_per_real": ratio,
             "peak_process_kB": peak_rss_kb(),
             "yade": getattr(yade.config, "version", "?"), "omp_num_threads_env": os.environ.get("OMP_NUM_THREADS"),

@@ -502,12 +502,14 @@ def _notes(results: dict, live: bool) -> list:
         if r.ok and r.summary:
             if m == "SPH":
                 lines.append(f"- SPH: {_get(r.summary, 'full_fractures')} particles fully fractured; "
-                             f"first full fracture at shrinkage {_fmt(_get(r.summary, 'sph', 'first_full_fracture_shrinkage'), '.5f')}.")
+                             "first full fracture at shrinkage "
+                             f"{_fmt(_get(r.summary, 'sph', 'first_full_fracture_shrinkage'), '.5f')}.")
             else:
                 lines.append(f"- DEM: {_get(r.summary, 'broken_bonds')} broken bonds of "
                              f"{_get(r.summary, 'dem', 'bonds_initial')}; first top-layer crack at shrinkage "
                              f"{_fmt(_get(r.summary, 'dem', 'first_top_crack_shrinkage'), '.5f')}; "
-                             f"bond fracture energy {_fmt(_get(r.summary, 'dem', 'calibration', 'bond_fracture_energy'), '.3g')} N/m.")
+                             "bond fracture energy "
+                             f"{_fmt(_get(r.summary, 'dem', 'calibration', 'bond_fracture_energy'), '.3g')} N/m.")
         if not r.ok:
             lines.append(f"- **{m} run failed: {r.reason}.**"
                          + (f" Last lines: `{' / '.join(x.strip() for x in r.error_lines)}`" if r.error_lines else "")

@@ -42,7 +42,7 @@ import numpy as np
 
 from hmsph.framework import batch, callbacks, checks, outputs, threads
 from hmsph.framework import summary as run_summary
-from hmsph.framework.memory import peak_memory_mb  # noqa: F401 - hmsph.runs.peak_memory_mb
+from hmsph.framework.memory import peak_memory_mb
 from hmsph.framework.progress import Clock, eta_s, say
 
 __all__ = [
@@ -689,12 +689,14 @@ def argument_parser(kind: str, defaults: dict | None = None) -> argparse.Argumen
       help="mass scaling: density x k, time step x sqrt(k) (default %(default)g)")
     a("--courant", type=float, default=d["courant"], help="CFL number of the time step (default %(default)g)")
     a("--threads", type=int, default=d["threads"],
-      help="OpenMP threads (default: yade's -j if given, else 2); YADE is restarted with -jN if it has fewer")
+      help="OpenMP threads (default: yade's -j if given, else 2); "
+           "YADE is restarted with -jN if it has fewer")
     a("--vtk-every", type=int, default=d["vtk_every"],
       help="iterations between VTK frames, 0 for the final state only (default: about --vtk-frames frames)")
     a("--vtk-frames", type=int, default=d["vtk_frames"], help="VTK frames when --vtk-every is not given (default %(default)d)")
     a("--crack-threshold", type=float, default=d["crack_threshold"],
-      help="a particle is cracked in the maps if maxDamage > this or it fractured fully (default %(default)g)")
+      help="a particle is cracked in the maps if maxDamage > this or it fractured fully "
+           "(default %(default)g)")
     a("--progress-period", type=float, default=d["progress_period"],
       help="wall seconds between progress lines (default %(default)g)")
     a("--out", default=d["out"], help="output folder (default out/werribee-h<h>-dx<dx> or out/disc-h<h>-dx<dx>)")

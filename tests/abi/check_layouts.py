@@ -124,7 +124,8 @@ def compare(facts_records, mine_records, facts_vt, mine_vt):
                 continue
             opaque = "Opaque<" in mtype
             if not opaque and "unnamed" not in ftype and norm(ftype) != norm(mtype):
-                problems.append(f"{cls}: member '{fname}' at {fo}: hmsph type '{norm(mtype)}', libyade type '{norm(ftype)}'")
+                problems.append(f"{cls}: member '{fname}' at {fo}: hmsph type '{norm(mtype)}', "
+                                f"libyade type '{norm(ftype)}'")
         if cls in facts_vt:
             if cls not in mine_vt:
                 problems.append(f"{cls}: no vtable in the dump of hmsph's declarations")

@@ -84,7 +84,9 @@ def test_bar_geometry(spacing):
     assert len(xs) == bar.nx
     # Mirror symmetry about the mid-planes.
     mirrored = np.column_stack([L - real[:, 0], b - real[:, 1], real[:, 2]])
-    key = lambda p: np.round(p / dx * 4).astype(np.int64)  # centres on dx/4 multiples
+
+    def key(p):
+        return np.round(p / dx * 4).astype(np.int64)  # centres on dx/4 multiples
     assert set(map(tuple, key(mirrored))) == set(map(tuple, key(real)))
     # Virtual layers under the base.
     assert np.allclose(np.unique(np.round(virt[:, 2] / dx, 6)), [-2.5, -1.5, -0.5])

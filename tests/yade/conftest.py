@@ -4,14 +4,13 @@ tree's prefix, so that libhmsph.so and the test-only probe plugin are loaded.
 ctest sets YADE_PREFIX (the build tree's yade-prefix) and PYTHONPATH (YADE's Python
 directory and the project's py/). Every test gets a fresh scene."""
 import os
-import sys
 
 import pytest
 
 if "YADE_PREFIX" not in os.environ:
     raise RuntimeError("tests/yade must run through ctest (it sets YADE_PREFIX to the build tree's YADE prefix)")
 
-import yade  # noqa: E402  (boots YADE: loads every plugin of the prefix)
+import yade  # noqa: E402, F401  (boots YADE: loads every plugin of the prefix)
 from yade import O  # noqa: E402
 
 

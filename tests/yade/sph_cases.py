@@ -1,5 +1,4 @@
 """Small SPH scenes shared by the YADE-level tests."""
-import math
 
 import numpy as np
 from yade import O, wrapper as w

@@ -3,8 +3,6 @@
 Each field is set from Python, read in C++ by the probe plugin (through
 pkg/hmsph/yade/ at its declared offset), changed in C++, and read back in Python.
 One wrong offset or type in the declarations breaks one of these equalities."""
-import math
-
 import pytest
 from yade import O, utils, wrapper
 from yade.wrapper import (FrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop,
@@ -89,11 +87,11 @@ def test_bound_interaction_and_force_round_trip():
     assert seen["boundClass"] == "Aabb" and seen["hasBoundFunctor"] is True
     assert close(seen["boundMin"], tuple(O.bodies[i].bound.min)) and close(seen["boundMax"], tuple(O.bodies[i].bound.max))
     assert seen["nIntrs"] == 1 and seen["partners"] == [j]
-    I = O.interactions[i, j]
+    intr = O.interactions[i, j]
     got = Probe.readInteraction(i, j)
-    assert (got["id1"], got["id2"]) == (I.id1, I.id2)
+    assert (got["id1"], got["id2"]) == (intr.id1, intr.id2)
     assert got["isReal"] is True and got["isActive"] is True
-    assert got["iterMadeReal"] == I.iterMadeReal and got["iterBorn"] == I.iterBorn
+    assert got["iterMadeReal"] == intr.iterMadeReal and got["iterBorn"] == intr.iterBorn
     assert got["geomClass"] == "ScGeom" and got["physClass"] == "FrictPhys"
     assert tuple(got["cellDist"]) == (0, 0, 0)
     assert Probe.readInteraction(i, 99 if len(O.bodies) < 99 else 0) == {}

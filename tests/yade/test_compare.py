@@ -90,7 +90,7 @@ def test_both_models_table_and_figure(both):
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     # Each run's progress lines pass through, prefixed by the model.
     for m in ("SPH", "DEM"):
-        assert any(l.startswith(f"[{m}] iter ") for l in p.stdout.splitlines()), m
+        assert any(line.startswith(f"[{m}] iter ") for line in p.stdout.splitlines()), m
         assert f"[{m}] done:" in p.stdout
     assert "transverse cracks" in p.stdout          # the printed table
     doc = json.loads((out / "comparison.json").read_text())
@@ -148,7 +148,8 @@ def test_a_failed_model_is_reported_and_the_other_shown(tmp_path):
     fake = tmp_path / "fake-yade"
     real = " ".join(f"'{c}'" for c in yade_command())
     fake.write_text("#!/bin/sh\n"
-                    "case \"$*\" in *dem_werribee.py*) echo 'dem_werribee.py: error: simulated failure' >&2; exit 3;; esac\n"
+                    "case \"$*\" in *dem_werribee.py*) "
+                    "echo 'dem_werribee.py: error: simulated failure' >&2; exit 3;; esac\n"
                     f"exec {real} \"$@\"\n")
     fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
     out = tmp_path / "cmp"
@@ -171,7 +172,7 @@ def test_bad_option_stops_before_running(tmp_path):
     out = tmp_path / "x"
     p = _run(["--spacing", "10", "--thickness", "8", "--out", str(out)], tmp_path, timeout=120)
     assert p.returncode == 2
-    errors = [l for l in p.stderr.splitlines() if "error:" in l]
+    errors = [line for line in p.stderr.splitlines() if "error:" in line]
     assert len(errors) == 1 and "spacing" in errors[0], p.stderr
     assert "Traceback" not in p.stderr
     assert not (out / "sph").exists() and not (out / "dem").exists()

@@ -186,6 +186,6 @@ def test_script_bad_input_one_line(tmp_path, args, word):
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert p.returncode == 2
     assert "Traceback" not in p.stderr
-    errors = [l for l in p.stderr.splitlines() if "error:" in l]
+    errors = [line for line in p.stderr.splitlines() if "error:" in line]
     assert len(errors) == 1 and word in errors[0], p.stderr
     assert not (tmp_path / "x").exists()

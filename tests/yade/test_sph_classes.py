@@ -3,7 +3,6 @@ determinism."""
 import math
 import os
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -116,7 +115,7 @@ def test_nan_or_runaway_velocity_stops_the_run_naming_iteration_and_body():
     O.run(5, True)
     victim = ids[(1, 1, 1)]
     O.bodies[victim].state.vel = (float("nan"), 0, 0)
-    with pytest.raises(RuntimeError, match=rf"at iteration \d+, body #\d+: .*not finite"):
+    with pytest.raises(RuntimeError, match=r"at iteration \d+, body #\d+: .*not finite"):
         O.run(5, True)
     O.reset()
     ids = block(3, 3, 3, 0.002, mat)
@@ -208,13 +207,16 @@ def test_every_class_survives_save_and_load(tmp_path, suffix):
 
 
 def test_three_line_yade_script_creates_saves_and_reloads_each_class(tmp_path):
-    """The issue-2 check: one short `yade -n -x` script."""
+    """Every plugin class created, saved and loaded again by one short `yade -n -x` script."""
     script = tmp_path / "three.py"
     classes = ",".join(PLUGIN_CLASSES)
     script.write_text(
-        f"from yade import wrapper; objs=[getattr(wrapper,c)() for c in '{classes}'.split(',')]; [print(type(o).__name__, o.dict()) for o in objs]\n"
-        "import hmsph.scene as hs; O.bodies.append(hs.particle((0,0,0),1e-3,objs[2])); O.engines=hs.engines(); O.step()\n"
-        f"O.save('{tmp_path}/s.xml'); O.load('{tmp_path}/s.xml'); print('RELOADED', O.iter, type(O.bodies[0].shape).__name__)\n")
+        f"from yade import wrapper; objs=[getattr(wrapper,c)() for c in '{classes}'.split(',')]; "
+        "[print(type(o).__name__, o.dict()) for o in objs]\n"
+        "import hmsph.scene as hs; O.bodies.append(hs.particle((0,0,0),1e-3,objs[2])); "
+        "O.engines=hs.engines(); O.step()\n"
+        f"O.save('{tmp_path}/s.xml'); O.load('{tmp_path}/s.xml'); "
+        "print('RELOADED', O.iter, type(O.bodies[0].shape).__name__)\n")
     env = dict(os.environ)
     res = subprocess.run(["yade", "-n", "-x", str(script)], capture_output=True, text=True, env=env, timeout=300)
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]

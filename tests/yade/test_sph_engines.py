@@ -14,7 +14,7 @@ from sph_cases import block, stress_engine
 def test_shrinkage_modes_ramp_the_imposed_eigenstrain():
     mat = hs.material()
     dx = 0.002
-    ids = block(3, 3, 4, dx, mat, boundary=lambda i, j, k: k == 0)
+    block(3, 3, 4, dx, mat, boundary=lambda i, j, k: k == 0)
     z0, z1 = 1.5 * dx, 3.5 * dx  # bottom and top real layers
     for mode, kw, expected in [
         ("uniform", dict(finalShrinkage=-0.03), lambda s: -0.03),
@@ -78,7 +78,7 @@ def test_vtk_series_opens_with_vtk_and_holds_the_fields(tmp_path):
     vtk = pytest.importorskip("vtk")
     from vtk.util.numpy_support import vtk_to_numpy
     mat = hs.material()
-    ids = block(4, 3, 3, 0.002, mat, boundary=lambda i, j, k: k == 0)
+    block(4, 3, 3, 0.002, mat, boundary=lambda i, j, k: k == 0)
     rec = w.SphVtkRecorder(fileName=str(tmp_path / "out" / "run-"), iterPeriod=5)
     O.engines = hs.engines(damping=0.5, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.03, duration=1e-3), extra=[rec])
     O.run(11, True)

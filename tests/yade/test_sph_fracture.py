@@ -4,11 +4,9 @@ The bar cracks at the notch, perpendicular to the load, and the energy its crack
 dissipate per unit crack area is G_I within 15 %, at two particle spacings: the
 size-dependent law (the particle's effective size H in the crack law) makes the
 fracture energy independent of the discretisation."""
-import math
-
 import numpy as np
 import pytest
-from yade import O, wrapper as w
+from yade import O
 
 import hmsph.scene as hs
 from sph_cases import real_states, stress_engine, total_dissipation

@@ -8,7 +8,7 @@ import pytest
 from yade import O, wrapper as w
 
 import hmsph.scene as hs
-from sph_cases import (bar_with_grips, block, elastic_material, force_balance, real_states, stress_engine)
+from sph_cases import bar_with_grips, block, elastic_material, force_balance, real_states
 
 
 def run_until(time, chunk=100):

@@ -28,6 +28,8 @@ view: ``[i, k]``, k along z); all lengths in metres, areas in m^2.
 from __future__ import annotations
 
 __all__ = [
+    "MAX_VOXELS",
+    "TRANSVERSE_RULES",
     "CrackMaps",
     "cracked_mask",
     "estimate_spacing",
@@ -45,11 +47,11 @@ __all__ = [
     "load_summary",
 ]
 
-from .maps import (MAX_VOXELS, CrackMaps, crack_maps, cracked_mask, estimate_spacing,  # noqa: F401
+from .maps import (MAX_VOXELS, CrackMaps, crack_maps, cracked_mask, estimate_spacing,
                    maps_for_sample, side_crack_map, top_crack_map)
-from .skeleton import skeleton_graph, skeletonize  # noqa: F401
-from .measures import TRANSVERSE_RULES, count_clods, crack_measures, summarize, transverse_cracks  # noqa: F401
+from .skeleton import skeleton_graph, skeletonize
+from .measures import TRANSVERSE_RULES, count_clods, crack_measures, summarize, transverse_cracks
 
 # The summary's JSON I/O is the run framework's; these names stay for the callers of
 # hmsph.analysis.
-from hmsph.framework.summary import load as load_summary, save as save_summary  # noqa: F401
+from hmsph.framework.summary import load as load_summary, save as save_summary

@@ -38,6 +38,9 @@ YADE is imported only inside the functions that build or run a scene.
 
 __all__ = [
     "DEFAULTS",
+    "MAX_PARTICLES",
+    "RIGID_BOND_FORCE",
+    "CRACK_RULE",
     "Calibration",
     "calibrate",
     "BarLayout",
@@ -51,18 +54,20 @@ __all__ = [
     "crack_maps",
     "maps_from",
     "summary",
+    "peak_memory_mb",
     "tension_test",
     "argument_parser",
     "parse_options",
+    "table_defaults",
     "run",
     "main",
 ]
 
-from hmsph.framework.memory import peak_memory_mb  # noqa: F401
+from hmsph.framework.memory import peak_memory_mb
 
 from .defaults import DEFAULTS
 from .calibration import Calibration, calibrate
-from .scene import MAX_PARTICLES, RIGID_BOND_FORCE, BarLayout, DemScene, bar_layout, build_bar, build_block  # noqa: F401
-from .drying import CRACK_RULE, crack_maps, crack_state, cracked, maps_from, shrink, summary  # noqa: F401
-from .tension import tension_test  # noqa: F401
-from .cli import argument_parser, main, parse_options, run, table_defaults  # noqa: F401
+from .scene import MAX_PARTICLES, RIGID_BOND_FORCE, BarLayout, DemScene, bar_layout, build_bar, build_block
+from .drying import CRACK_RULE, crack_maps, crack_state, cracked, maps_from, shrink, summary
+from .tension import tension_test
+from .cli import argument_parser, main, parse_options, run, table_defaults

@@ -23,5 +23,7 @@ One module, one job:
 None of them imports YADE when loaded.
 """
 
-from hmsph.framework import (batch, callbacks, checks, child, memory, outputs, progress,  # noqa: F401
-                             summary, threads)
+__all__ = ["batch", "callbacks", "checks", "child", "memory", "outputs", "progress", "summary", "threads"]
+
+from hmsph.framework import (batch, callbacks, checks, child, memory, outputs, progress, summary,
+                             threads)
