@@ -13,8 +13,14 @@ import os
 import sys
 
 # Under `yade script.py`, __file__ is YADE's launcher; the script is sys.argv[0].
-_script = next((f for f in (globals().get("__file__"), sys.argv[0] if sys.argv else None)
-                if f and os.path.basename(f) == "dem_werribee.py"), None)
+_script = next(
+    (
+        f
+        for f in (globals().get("__file__"), sys.argv[0] if sys.argv else None)
+        if f and os.path.basename(f) == "dem_werribee.py"
+    ),
+    None,
+)
 _here = os.path.dirname(os.path.abspath(_script)) if _script else os.getcwd()
 _py = os.path.join(os.path.dirname(_here), "py")
 if os.path.isdir(os.path.join(_py, "hmsph")) and _py not in sys.path:

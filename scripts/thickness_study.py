@@ -55,24 +55,50 @@ def command(yade, kind, h, dx, out, threads, extra):
     """The child run of one case: ``<yade> -n -x scripts/werribee.py|disc.py <options>``
     (``yade``: a list, or a string split like a shell)."""
     script = ROOT / "scripts" / ("werribee.py" if kind == "bar" else "disc.py")
-    return child.script_command(yade, script, ["--thickness", f"{h:g}", "--spacing", f"{dx:g}", "--out", str(out),
-                                               "--threads", str(threads), "--progress-period", "60"] + list(extra))
+    return child.script_command(
+        yade,
+        script,
+        [
+            "--thickness",
+            f"{h:g}",
+            "--spacing",
+            f"{dx:g}",
+            "--out",
+            str(out),
+            "--threads",
+            str(threads),
+            "--progress-period",
+            "60",
+        ]
+        + list(extra),
+    )
 
 
 def row(case, kind, h, dx, summ):
     m = summ["measures"]
     length = m["total_crack_length_m"]
     return {
-        "case": case, "kind": kind, "thickness_mm": h, "spacing_mm": dx,
-        "particles": summ["particles"], "fixed_particles": summ["fixed_particles"],
-        "time_steps": summ["time_steps"], "wall_time_s": summ["wall_time_s"],
-        "peak_memory_mb": summ["peak_memory_mb"], "threads": summ["parameters"].get("threads"),
+        "case": case,
+        "kind": kind,
+        "thickness_mm": h,
+        "spacing_mm": dx,
+        "particles": summ["particles"],
+        "fixed_particles": summ["fixed_particles"],
+        "time_steps": summ["time_steps"],
+        "wall_time_s": summ["wall_time_s"],
+        "peak_memory_mb": summ["peak_memory_mb"],
+        "threads": summ["parameters"].get("threads"),
         "first_crack_shrinkage": summ["first_crack_shrinkage"],
         "full_fractures": summ["full_fractures"],
         "transverse_cracks": m["n_transverse_cracks"],
-        "transverse_spacing_mm": None if m["transverse_spacing_mean_m"] is None else 1e3 * m["transverse_spacing_mean_m"],
-        "segments": m["n_segments"], "junctions": m["n_junctions"], "clods": m["n_clods"],
-        "cif": m["crack_intensity_factor"], "crack_length_mm": 1e3 * length,
+        "transverse_spacing_mm": None
+        if m["transverse_spacing_mean_m"] is None
+        else 1e3 * m["transverse_spacing_mean_m"],
+        "segments": m["n_segments"],
+        "junctions": m["n_junctions"],
+        "clods": m["n_clods"],
+        "cif": m["crack_intensity_factor"],
+        "crack_length_mm": 1e3 * length,
         # area / crack length: the spacing of parallel cracks, a mean clod size otherwise
         "area_per_length_mm": 1e3 * m["total_area_m2"] / length if length > 0 else None,
         "depth_mean_mm": 1e3 * m["crack_depth_mean_m"],
@@ -81,27 +107,38 @@ def row(case, kind, h, dx, summ):
 
 def plot(rows, path):
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=(10, 4), layout="constrained")
     a, b = fig.subplots(1, 2)
     for kind, marker in (("bar", "o"), ("disc", "s")):
-        rs = sorted((r for r in rows if r["kind"] == kind and r["spacing_mm"] == rows_spacing(rows, kind)),
-                    key=lambda r: r["thickness_mm"])
+        rs = sorted(
+            (r for r in rows if r["kind"] == kind and r["spacing_mm"] == rows_spacing(rows, kind)),
+            key=lambda r: r["thickness_mm"],
+        )
         if not rs:
             continue
         h = [r["thickness_mm"] for r in rs]
         if kind == "bar":
             a.plot(h, [r["transverse_cracks"] for r in rs], marker + "-", label="bar: transverse cracks")
-            b.plot(h, [r["transverse_spacing_mm"] for r in rs], marker + "-", label="bar: mean transverse spacing")
+            b.plot(
+                h,
+                [r["transverse_spacing_mm"] for r in rs],
+                marker + "-",
+                label="bar: mean transverse spacing",
+            )
         else:
             a.plot(h, [r["segments"] for r in rs], marker + "--", label="disc: crack segments")
             a.plot(h, [r["clods"] for r in rs], marker + ":", label="disc: clods")
         b.plot(h, [r["area_per_length_mm"] for r in rs], marker + "--", label=f"{kind}: area / crack length")
-    save_count_and_spacing(fig, a, b, "thickness [mm]", "SPH desiccation: crack count and spacing against thickness", path)
+    save_count_and_spacing(
+        fig, a, b, "thickness [mm]", "SPH desiccation: crack count and spacing against thickness", path
+    )
 
 
 def save_count_and_spacing(fig, count, spacing, xlabel, title, path):
     """Labels the two panels (crack count, crack spacing) and writes the figure."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     for ax, ylabel, name in ((count, "count", "crack count"), (spacing, "spacing [mm]", "crack spacing")):
         ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
@@ -133,6 +170,7 @@ def plot_spacing(rows, path):
     if not rs:
         return False
     from matplotlib.figure import Figure
+
     fig = Figure(figsize=(10, 4), layout="constrained")
     a, b = fig.subplots(1, 2)
     dx = [r["spacing_mm"] for r in rs]
@@ -143,8 +181,14 @@ def plot_spacing(rows, path):
     for ax in (a, b):
         ax.set_ylim(bottom=0)
         ax.invert_xaxis()  # finer to the right
-    save_count_and_spacing(fig, a, b, "particle spacing dx [mm]",
-                           f"SPH desiccation, bar h = {h:g} mm: crack measures against resolution", path)
+    save_count_and_spacing(
+        fig,
+        a,
+        b,
+        "particle spacing dx [mm]",
+        f"SPH desiccation, bar h = {h:g} mm: crack measures against resolution",
+        path,
+    )
     return True
 
 
@@ -155,12 +199,23 @@ def rows_spacing(rows, kind):
 
 
 def table(rows) -> str:
-    cols = [("case", "case"), ("particles", "particles"), ("fixed_particles", "fixed"),
-            ("time_steps", "steps"), ("wall_time_s", "wall [s]"), ("first_crack_shrinkage", "first crack"),
-            ("full_fractures", "fully fractured"), ("transverse_cracks", "transverse cracks"),
-            ("transverse_spacing_mm", "spacing [mm]"), ("segments", "segments"), ("clods", "clods"),
-            ("cif", "CIF"), ("crack_length_mm", "length [mm]"), ("area_per_length_mm", "area/length [mm]"),
-            ("depth_mean_mm", "mean depth [mm]")]
+    cols = [
+        ("case", "case"),
+        ("particles", "particles"),
+        ("fixed_particles", "fixed"),
+        ("time_steps", "steps"),
+        ("wall_time_s", "wall [s]"),
+        ("first_crack_shrinkage", "first crack"),
+        ("full_fractures", "fully fractured"),
+        ("transverse_cracks", "transverse cracks"),
+        ("transverse_spacing_mm", "spacing [mm]"),
+        ("segments", "segments"),
+        ("clods", "clods"),
+        ("cif", "CIF"),
+        ("crack_length_mm", "length [mm]"),
+        ("area_per_length_mm", "area/length [mm]"),
+        ("depth_mean_mm", "mean depth [mm]"),
+    ]
 
     def fmt(v, key):
         if v is None:
@@ -170,6 +225,7 @@ def table(rows) -> str:
         if isinstance(v, float):
             return f"{v:.3f}" if key == "cif" else f"{v:.1f}" if abs(v) < 1000 else f"{v:.0f}"
         return f"{v:,}" if isinstance(v, int) else str(v)
+
     lines = ["| " + " | ".join(c[1] for c in cols) + " |", "|" + "---|" * len(cols)]
     for r in rows:
         lines.append("| " + " | ".join(fmt(r[k], k) for k, _ in cols) + " |")
@@ -177,10 +233,26 @@ def table(rows) -> str:
 
 
 # what table() and the figures read of a row
-REQUIRED_KEYS = ("case", "kind", "thickness_mm", "spacing_mm", "particles", "fixed_particles", "time_steps",
-                 "wall_time_s", "first_crack_shrinkage", "full_fractures", "transverse_cracks",
-                 "transverse_spacing_mm", "segments", "clods", "cif", "crack_length_mm", "area_per_length_mm",
-                 "depth_mean_mm")
+REQUIRED_KEYS = (
+    "case",
+    "kind",
+    "thickness_mm",
+    "spacing_mm",
+    "particles",
+    "fixed_particles",
+    "time_steps",
+    "wall_time_s",
+    "first_crack_shrinkage",
+    "full_fractures",
+    "transverse_cracks",
+    "transverse_spacing_mm",
+    "segments",
+    "clods",
+    "cif",
+    "crack_length_mm",
+    "area_per_length_mm",
+    "depth_mean_mm",
+)
 
 
 def included_rows(paths):
@@ -205,18 +277,32 @@ def included_rows(paths):
 def argument_parser():
     """The study's options (unknown ones go to every run)."""
     p = argparse.ArgumentParser(prog="scripts/thickness_study.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--cases", nargs="+", default=THICKNESS_CASES,
-                   help=f"cases to run (default: {' '.join(THICKNESS_CASES)}; spacing study: {' '.join(SPACING_CASES)})")
-    p.add_argument("--spacing", type=float, default=2.0, help="particle spacing of the thickness study [mm] (default 2)")
-    p.add_argument("--yade", default=None,
-                   help="YADE command (default $HMSPH_YADE, else the build tree's yade-hmsph, else Debian's yade)")
+    p.add_argument(
+        "--cases",
+        nargs="+",
+        default=THICKNESS_CASES,
+        help=f"cases to run (default: {' '.join(THICKNESS_CASES)}; spacing study: {' '.join(SPACING_CASES)})",
+    )
+    p.add_argument(
+        "--spacing", type=float, default=2.0, help="particle spacing of the thickness study [mm] (default 2)"
+    )
+    p.add_argument(
+        "--yade",
+        default=None,
+        help="YADE command (default $HMSPH_YADE, else the build tree's yade-hmsph, else Debian's yade)",
+    )
     p.add_argument("--threads", type=int, default=2, help="threads of each run (default 2)")
     p.add_argument("--out", default="out/study", help="output folder (default out/study)")
     p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
     p.add_argument("--dry-run", action="store_true", help="print the commands only")
     p.add_argument("--figure", default=None, help="figure path (default <out>/thickness_study.png)")
-    p.add_argument("--include", nargs="+", default=[], metavar="RESULTS_JSON",
-                   help="results.json of earlier studies whose rows are tabulated and plotted with these cases")
+    p.add_argument(
+        "--include",
+        nargs="+",
+        default=[],
+        metavar="RESULTS_JSON",
+        help="results.json of earlier studies whose rows are tabulated and plotted with these cases",
+    )
     return p
 
 

@@ -61,35 +61,88 @@ from hmsph.framework.progress import say
 def argument_parser():
     """The benchmark's options."""
     p = argparse.ArgumentParser(prog="bench_sph_vs_dem.py", description=__doc__.split("\n\n")[0])
-    p.add_argument("--particles", type=int, default=50000, help="bodies per model, virtual SPH particles included (default 50000)")
+    p.add_argument(
+        "--particles",
+        type=int,
+        default=50000,
+        help="bodies per model, virtual SPH particles included (default 50000)",
+    )
     p.add_argument("--steps", type=int, default=30, help="timed steps per model (default 30)")
     p.add_argument("--warmup", type=int, default=10, help="warm-up steps after the first one (default 10)")
-    p.add_argument("--models", default="dem,sph", help="comma list of dem, sph, in run order (default dem,sph)")
-    p.add_argument("--threads", default=None,
-                   help="comma list of OpenMP thread counts: run one child YADE per count (driver mode)")
-    p.add_argument("--quick", action="store_true", help="smoke test: 4000 particles, 3 warm-up + 5 timed steps")
+    p.add_argument(
+        "--models", default="dem,sph", help="comma list of dem, sph, in run order (default dem,sph)"
+    )
+    p.add_argument(
+        "--threads",
+        default=None,
+        help="comma list of OpenMP thread counts: run one child YADE per count (driver mode)",
+    )
+    p.add_argument(
+        "--quick", action="store_true", help="smoke test: 4000 particles, 3 warm-up + 5 timed steps"
+    )
     p.add_argument("--json", default=None, help="write the results to this file")
     p.add_argument("--markdown", default=None, help="write the Markdown table to this file")
-    p.add_argument("--dem-overlap", type=float, default=1e-2, help="relative radius enlargement of the DEM spheres (default 1e-2)")
-    p.add_argument("--dem-verlet", default="-0.5",
-                   help="DEM collider verletDist; a comma list runs one DEM scene per value, named dem, dem2, ... "
-                        "(default -0.5, YADE's default; -0.1 is the SPH scene's); write a list as --dem-verlet=-0.5,-0.1")
-    p.add_argument("--sph-verlet", type=float, default=-0.1, help="SPH collider verletDist (default -0.1, hs.engines' default)")
-    p.add_argument("--shrinkage", type=float, default=-0.01, help="final volumetric shrinkage of the SPH ramp (default -0.01)")
-    p.add_argument("--ramp-steps", type=float, default=2000, help="SPH shrinkage ramp duration in time steps (default 2000)")
-    p.add_argument("--max-foreign-load", type=float, default=None,
-                   help="re-time a window when other processes used more than this many cores during it")
-    p.add_argument("--retries", type=int, default=3, help="re-timings allowed by --max-foreign-load (default 3)")
-    p.add_argument("--wait-idle", type=float, default=None,
-                   help="before timing, wait (up to --wait-max s) until other processes use fewer cores than this")
-    p.add_argument("--wait-max", type=float, default=600, help="longest wait of --wait-idle [s] (default 600)")
-    p.add_argument("--yade", default=None,
-                   help="YADE command for driver mode (default: $HMSPH_YADE, else the build tree's yade-hmsph, "
-                        "else Debian's yade)")
+    p.add_argument(
+        "--dem-overlap",
+        type=float,
+        default=1e-2,
+        help="relative radius enlargement of the DEM spheres (default 1e-2)",
+    )
+    p.add_argument(
+        "--dem-verlet",
+        default="-0.5",
+        help="DEM collider verletDist; a comma list runs one DEM scene per value, named dem, dem2, ... "
+        "(default -0.5, YADE's default; -0.1 is the SPH scene's); write a list as --dem-verlet=-0.5,-0.1",
+    )
+    p.add_argument(
+        "--sph-verlet",
+        type=float,
+        default=-0.1,
+        help="SPH collider verletDist (default -0.1, hs.engines' default)",
+    )
+    p.add_argument(
+        "--shrinkage",
+        type=float,
+        default=-0.01,
+        help="final volumetric shrinkage of the SPH ramp (default -0.01)",
+    )
+    p.add_argument(
+        "--ramp-steps",
+        type=float,
+        default=2000,
+        help="SPH shrinkage ramp duration in time steps (default 2000)",
+    )
+    p.add_argument(
+        "--max-foreign-load",
+        type=float,
+        default=None,
+        help="re-time a window when other processes used more than this many cores during it",
+    )
+    p.add_argument(
+        "--retries", type=int, default=3, help="re-timings allowed by --max-foreign-load (default 3)"
+    )
+    p.add_argument(
+        "--wait-idle",
+        type=float,
+        default=None,
+        help="before timing, wait (up to --wait-max s) until other processes use fewer cores than this",
+    )
+    p.add_argument(
+        "--wait-max", type=float, default=600, help="longest wait of --wait-idle [s] (default 600)"
+    )
+    p.add_argument(
+        "--yade",
+        default=None,
+        help="YADE command for driver mode (default: $HMSPH_YADE, else the build tree's yade-hmsph, "
+        "else Debian's yade)",
+    )
     p.add_argument("--timing-stats", action="store_true", help="also print yade.timing.stats() of each model")
-    p.add_argument("--perf-ctl", default=None,
-                   help="control FIFO of `perf record --control fifo:CTL[,ACK] -D -1`: perf is enabled for the timed "
-                        "steps only (see README)")
+    p.add_argument(
+        "--perf-ctl",
+        default=None,
+        help="control FIFO of `perf record --control fifo:CTL[,ACK] -D -1`: perf is enabled for the timed "
+        "steps only (see README)",
+    )
     p.add_argument("--perf-ack", default=None, help="the ack FIFO given to perf --control, if any")
     return p
 
@@ -206,17 +259,21 @@ def wait_idle(limit, longest, log):
 def plugin_info():
     """Which libhmsph.so and hmsph package this session runs (YADE_PREFIX, PYTHONPATH)."""
     import hashlib
+
     prefix = os.environ.get("YADE_PREFIX", "/usr")
     lib = os.path.join(prefix, "lib/x86_64-linux-gnu/yade-double/libhmsph.so")
     info = {"YADE_PREFIX": prefix, "PYTHONPATH": os.environ.get("PYTHONPATH"), "libhmsph": lib}
     try:
         with open(lib, "rb") as f:
             info["libhmsph_sha256"] = hashlib.sha256(f.read()).hexdigest()[:16]
-        info["libhmsph_mtime"] = datetime.datetime.fromtimestamp(os.path.getmtime(lib)).isoformat(timespec="seconds")
+        info["libhmsph_mtime"] = datetime.datetime.fromtimestamp(os.path.getmtime(lib)).isoformat(
+            timespec="seconds"
+        )
     except OSError:
         pass
     try:
         import hmsph
+
         info["hmsph_py"] = os.path.dirname(hmsph.__file__)
     except ImportError:
         pass
@@ -230,8 +287,11 @@ def machine():
         for line in out.splitlines():
             if line.startswith("Model name:"):
                 model = line.split(":", 1)[1].strip()
-        fam = [line.split(":", 1)[1].strip() for line in out.splitlines()
-               if line.startswith(("CPU family:", "Model:"))]
+        fam = [
+            line.split(":", 1)[1].strip()
+            for line in out.splitlines()
+            if line.startswith(("CPU family:", "Model:"))
+        ]
         if fam:
             model += " (family/model " + "/".join(fam) + ")"
     except OSError:
@@ -241,8 +301,13 @@ def machine():
         for line in f:
             if line.startswith("MemTotal:"):
                 mem_kb = int(line.split()[1])
-    return {"cpu": model, "cores": os.cpu_count(), "mem_GiB": round(mem_kb / 2 ** 20, 1),
-            "kernel": platform.release(), "python": platform.python_version()}
+    return {
+        "cpu": model,
+        "cores": os.cpu_count(),
+        "mem_GiB": round(mem_kb / 2**20, 1),
+        "kernel": platform.release(),
+        "python": platform.python_version(),
+    }
 
 
 # ------------------------------------------------------------------ scenes
@@ -252,8 +317,14 @@ BAR = dict(length=0.25, width=0.03, thickness=0.016)
 
 def bar_count(spacing):
     import hmsph.samples as smp
+
     g = [smp.grid_count(BAR[k], spacing) for k in ("length", "width", "thickness")]
-    return g[0] * g[1] * g[2] + smp.boundary_count(BAR["length"], spacing) * smp.boundary_count(BAR["width"], spacing) * smp.BOUNDARY_LAYERS
+    return (
+        g[0] * g[1] * g[2]
+        + smp.boundary_count(BAR["length"], spacing)
+        * smp.boundary_count(BAR["width"], spacing)
+        * smp.BOUNDARY_LAYERS
+    )
 
 
 def bar_spacing_for(n):
@@ -275,7 +346,7 @@ def fcc_positions(n, radius, aspect):
     """n centres of a face-centred cubic packing of spheres of the given radius (neighbours
     at 2 radius) in a box of proportions aspect = (Lx, Ly, Lz), bottom layers first."""
     a = 2 * math.sqrt(2) * radius  # cubic cell; 4 spheres each
-    vol = n / 4 * a ** 3
+    vol = n / 4 * a**3
     scale = (vol / (aspect[0] * aspect[1] * aspect[2])) ** (1 / 3)
     nc = [max(1, int(round(scale * x / a))) for x in aspect]
     while 4 * nc[0] * nc[1] * nc[2] < n:
@@ -290,13 +361,29 @@ def fcc_positions(n, radius, aspect):
 
 def build_dem(n, spacing, verlet, args, log):
     from yade import O, utils
-    from yade.wrapper import (Bo1_Sphere_Aabb, ForceResetter, FrictMat, InsertionSortCollider, InteractionLoop,
-                              Ip2_FrictMat_FrictMat_FrictPhys, Ig2_Sphere_Sphere_ScGeom,
-                              Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+    from yade.wrapper import (
+        Bo1_Sphere_Aabb,
+        ForceResetter,
+        FrictMat,
+        InsertionSortCollider,
+        InteractionLoop,
+        Ip2_FrictMat_FrictMat_FrictPhys,
+        Ig2_Sphere_Sphere_ScGeom,
+        Law2_ScGeom_FrictPhys_CundallStrack,
+        NewtonIntegrator,
+    )
     import hmsph.materials as hm
+
     clay = hm.werribee_clay(80).as_dict()
-    mat = O.materials.append(FrictMat(young=clay["young"], poisson=clay["poisson"], density=clay["density"] or 1540.0,
-                                      frictionAngle=math.radians(30), label="demMat"))
+    mat = O.materials.append(
+        FrictMat(
+            young=clay["young"],
+            poisson=clay["poisson"],
+            density=clay["density"] or 1540.0,
+            frictionAngle=math.radians(30),
+            label="demMat",
+        )
+    )
     r = spacing / 2
     pos = fcc_positions(n, r, (BAR["length"], BAR["width"], BAR["thickness"] + 3 * spacing))
     lo, hi = pos.min(0), pos.max(0)
@@ -304,7 +391,9 @@ def build_dem(n, spacing, verlet, args, log):
     # compressed packing (and every lattice contact) in place; gravity moves the rest.
     # The top FCC layer may be partial: the two top layers are fixed, so that every free
     # sphere has its full, symmetric set of neighbours (no net force but gravity).
-    shell = np.any((pos < lo + 0.1 * r) | (pos > hi - 0.1 * r), axis=1) | (pos[:, 2] > hi[2] - math.sqrt(2) * r - 0.1 * r)
+    shell = np.any((pos < lo + 0.1 * r) | (pos > hi - 0.1 * r), axis=1) | (
+        pos[:, 2] > hi[2] - math.sqrt(2) * r - 0.1 * r
+    )
     bodies = []
     for p, fixed in zip(pos, shell):
         b = utils.sphere(tuple(p), r * (1 + args.dem_overlap), material=mat, fixed=bool(fixed))
@@ -314,14 +403,25 @@ def build_dem(n, spacing, verlet, args, log):
     O.engines = [
         ForceResetter(),
         InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=verlet, label="collider"),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
-                        [Law2_ScGeom_FrictPhys_CundallStrack()], label="interactions"),
+        InteractionLoop(
+            [Ig2_Sphere_Sphere_ScGeom()],
+            [Ip2_FrictMat_FrictMat_FrictPhys()],
+            [Law2_ScGeom_FrictPhys_CundallStrack()],
+            label="interactions",
+        ),
         NewtonIntegrator(damping=0.4, gravity=(0, 0, -9.81), label="newton"),
     ]
     O.dt = 0.5 * utils.PWaveTimeStep()
-    return {"packing": "FCC lattice, box %.0f x %.0f x %.1f mm, outer layer fixed" % tuple(1e3 * (hi - lo + spacing)),
-            "n_fixed": int(shell.sum()), "overlap": args.dem_overlap,
-            "radius_m": r * (1 + args.dem_overlap), "lattice_distance_m": 2 * r, "dt_s": O.dt, "verletDist": verlet}
+    return {
+        "packing": "FCC lattice, box %.0f x %.0f x %.1f mm, outer layer fixed"
+        % tuple(1e3 * (hi - lo + spacing)),
+        "n_fixed": int(shell.sum()),
+        "overlap": args.dem_overlap,
+        "radius_m": r * (1 + args.dem_overlap),
+        "lattice_distance_m": 2 * r,
+        "dt_s": O.dt,
+        "verletDist": verlet,
+    }
 
 
 def build_sph(n, args, log):
@@ -330,6 +430,7 @@ def build_sph(n, args, log):
     import hmsph.materials as hm
     import hmsph.samples as smp
     import hmsph.scene as hs
+
     spacing = bar_spacing_for(n)
     sample = smp.werribee_bar(BAR["length"], BAR["width"], BAR["thickness"], spacing)
     mat = hs.material(hm.werribee_clay(80))
@@ -339,10 +440,15 @@ def build_sph(n, args, log):
     shrink = SphShrinkageEngine(finalShrinkage=args.shrinkage, duration=1.0, label="shrinkage")
     O.engines = hs.engines(damping=0.5, shrinkage=shrink, gravity=(0, 0, -9.81), verlet=args.sph_verlet)
     g = smp.werribee_bar(BAR["length"], BAR["width"], BAR["thickness"], spacing)
-    return {"sample": "Werribee bar 250 x 30 x 16 mm, spacing %.3f mm, grid %dx%dx%d + virtual %dx%dx%d"
-            % ((1e3 * spacing, g.nx, g.ny, g.nz) + tuple(g.boundary_counts)),
-            "spacing_m": spacing, "n_real": g.n_real, "n_virtual": g.n_virtual,
-            "smoothing_length_m": mat.smoothingRatio * spacing, "kernel": mat.kernel}
+    return {
+        "sample": "Werribee bar 250 x 30 x 16 mm, spacing %.3f mm, grid %dx%dx%d + virtual %dx%dx%d"
+        % ((1e3 * spacing, g.nx, g.ny, g.nz) + tuple(g.boundary_counts)),
+        "spacing_m": spacing,
+        "n_real": g.n_real,
+        "n_virtual": g.n_virtual,
+        "smoothing_length_m": mat.smoothingRatio * spacing,
+        "kernel": mat.kernel,
+    }
 
 
 def engine_name(e):
@@ -353,6 +459,7 @@ def run_model(spec, args, log):
     """Build, step and time one model (spec = (name, kind, DEM verletDist)) in the
     current session; returns its results. The scene is cleared at the end."""
     from yade import O
+
     model, kind, verlet = spec
     O.reset()
     gc.collect()
@@ -363,22 +470,38 @@ def run_model(spec, args, log):
     rss_bodies = trimmed_rss_kb()
     log(f"[{model}] {nb} bodies built in {t_build:.1f} s, RSS +{(rss_bodies - rss0) / 1024:.0f} MiB")
     first = first_step(kind, args)
-    log(f"[{model}] first step {first['t_first']:.1f} s: {first['n_real']} real of {first['n_total']} "
-        f"interactions, RSS +{(first['rss'] - rss_bodies) / 1024:.0f} MiB")
+    log(
+        f"[{model}] first step {first['t_first']:.1f} s: {first['n_real']} real of {first['n_total']} "
+        f"interactions, RSS +{(first['rss'] - rss_bodies) / 1024:.0f} MiB"
+    )
     if args.warmup:
         O.run(args.warmup, True)
     attempts = timed_windows(model, args, log)
     best = min(attempts, key=lambda a: a["foreign_load"])
     if args.timing_stats:
         from yade import timing
+
         timing.stats()
-    res = results(model, kind, info, nb, best, attempts, first, args,
-                  {"start": rss0, "bodies": rss_bodies, "interactions": first["rss"], "end": status_kb("VmRSS")},
-                  t_build)
+    res = results(
+        model,
+        kind,
+        info,
+        nb,
+        best,
+        attempts,
+        first,
+        args,
+        {"start": rss0, "bodies": rss_bodies, "interactions": first["rss"], "end": status_kb("VmRSS")},
+        t_build,
+    )
     if kind == "sph":
         se = O.engines[[engine_name(e) for e in O.engines].index("sphStress")]
-        res["sph_state"] = {"nActiveCracks": se.nActiveCracks, "nCracked": se.nCracked, "maxDamage": se.maxDamage,
-                            "shrinkage_progress": O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].progress}
+        res["sph_state"] = {
+            "nActiveCracks": se.nActiveCracks,
+            "nCracked": se.nCracked,
+            "maxDamage": se.maxDamage,
+            "shrinkage_progress": O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].progress,
+        }
     # a check that the forces are not trivial
     f = [O.forces.f(b.id).norm() for b in list(O.bodies)[:: max(1, nb // 2000)]]
     res["mean_force_N"] = float(np.mean(f))
@@ -403,6 +526,7 @@ def first_step(kind, args):
     Ig2/Ip2 make the real interactions. Returns its wall time, the RSS after it and
     the interactions it made."""
     from yade import O
+
     O.timingEnabled = True
     t0 = time.perf_counter()
     O.run(1, True)
@@ -410,13 +534,19 @@ def first_step(kind, args):
     rss = trimmed_rss_kb()
     if kind == "sph":
         O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].duration = args.ramp_steps * O.dt
-    return {"t_first": t_first, "rss": rss, "n_real": O.interactions.countReal(), "n_total": len(O.interactions)}
+    return {
+        "t_first": t_first,
+        "rss": rss,
+        "n_real": O.interactions.countReal(),
+        "n_total": len(O.interactions),
+    }
 
 
 def timed_windows(model, args, log):
     """``--steps`` timed steps, again (up to ``--retries`` times) while other processes
     used more than ``--max-foreign-load`` cores. Returns every window's measures."""
     from yade import O, timing
+
     attempts = []
     for attempt in range(1 + (args.retries if args.max_foreign_load is not None else 0)):
         if args.wait_idle is not None:
@@ -436,12 +566,24 @@ def timed_windows(model, args, log):
         for e in O.engines:
             nm = engine_name(e)
             eng[nm] = {"class": type(e).__name__, "time_s": e.execTime * 1e-9, "count": e.execCount}
-        attempts.append(dict(wall=wall, foreign_load=fl, load_before=load_before, load_after=os.getloadavg(),
-                             engines=eng, n_real=(n_real_a + n_real_b) / 2, n_real_range=(n_real_a, n_real_b),
-                             n_total=(n_tot_a + n_tot_b) / 2, self_cpu=s1[2] - s0[2]))
-        log(f"[{model}] timed {args.steps} steps: {wall / args.steps * 1e3:.1f} ms/step, "
+        attempts.append(
+            dict(
+                wall=wall,
+                foreign_load=fl,
+                load_before=load_before,
+                load_after=os.getloadavg(),
+                engines=eng,
+                n_real=(n_real_a + n_real_b) / 2,
+                n_real_range=(n_real_a, n_real_b),
+                n_total=(n_tot_a + n_tot_b) / 2,
+                self_cpu=s1[2] - s0[2],
+            )
+        )
+        log(
+            f"[{model}] timed {args.steps} steps: {wall / args.steps * 1e3:.1f} ms/step, "
             f"foreign load {fl:.2f} cores, "
-            f"loadavg {load_before[0]:.2f} -> {attempts[-1]['load_after'][0]:.2f}")
+            f"loadavg {load_before[0]:.2f} -> {attempts[-1]['load_after'][0]:.2f}"
+        )
         if args.max_foreign_load is None or fl <= args.max_foreign_load:
             break
         log(f"[{model}] foreign load above {args.max_foreign_load}: timing again")
@@ -452,6 +594,7 @@ def results(model, kind, info, nb, best, attempts, first, args, rss, t_build):
     """The results of one model from its best timed window: per step, per body and per
     interaction costs, memory per body and per interaction, the machine's load."""
     from yade import O
+
     peak_scene = status_kb("VmHWM")
     steps = args.steps
     eng = best["engines"]
@@ -461,15 +604,24 @@ def results(model, kind, info, nb, best, attempts, first, args, rss, t_build):
     rss0, rss_bodies, rss_intr = rss["start"], rss["bodies"], rss["interactions"]
     n_real1, n_tot1 = first["n_real"], first["n_total"]
     return {
-        "model": model, "kind": kind, "info": info, "bodies": nb,
-        "interactions_real": best["n_real"], "interactions_real_range": best["n_real_range"],
+        "model": model,
+        "kind": kind,
+        "info": info,
+        "bodies": nb,
+        "interactions_real": best["n_real"],
+        "interactions_real_range": best["n_real_range"],
         "interactions_total": best["n_total"],
-        "real_per_body": best["n_real"] / nb, "total_per_body": best["n_total"] / nb,
-        "steps": steps, "warmup": args.warmup, "dt_s": O.dt,
-        "wall_per_step_s": best["wall"] / steps, "steps_per_s": steps / best["wall"],
+        "real_per_body": best["n_real"] / nb,
+        "total_per_body": best["n_total"] / nb,
+        "steps": steps,
+        "warmup": args.warmup,
+        "dt_s": O.dt,
+        "wall_per_step_s": best["wall"] / steps,
+        "steps_per_s": steps / best["wall"],
         "engine_per_step_s": {k: v["time_s"] / steps for k, v in eng.items()},
         "engine_counts": {k: v["count"] for k, v in eng.items()},
-        "interaction_loop_per_step_s": il, "stress_engine_per_step_s": sph_stress,
+        "interaction_loop_per_step_s": il,
+        "stress_engine_per_step_s": sph_stress,
         "pair_per_step_s": pair,
         "pair_ns_per_real": pair / best["n_real"] * 1e9,
         "pair_ns_per_total": pair / best["n_total"] * 1e9,
@@ -481,12 +633,18 @@ def results(model, kind, info, nb, best, attempts, first, args, rss, t_build):
         "bytes_per_interaction_real": (rss_intr - rss_bodies) * 1024 / n_real1,
         "bytes_per_interaction_total": (rss_intr - rss_bodies) * 1024 / n_tot1,
         "interactions_at_first_step": {"real": n_real1, "total": n_tot1},
-        "peak_scene_kB": peak_scene, "peak_scene_increase_kB": peak_scene - rss0,
+        "peak_scene_kB": peak_scene,
+        "peak_scene_increase_kB": peak_scene - rss0,
         "peak_process_kB": peak_rss_kb(),
-        "first_step_s": first["t_first"], "build_s": t_build,
-        "foreign_load_cores": best["foreign_load"], "loadavg_before": best["load_before"],
-        "loadavg_after": best["load_after"], "self_cpu_s": best["self_cpu"],
-        "attempts": [{"wall_per_step_s": a["wall"] / steps, "foreign_load": a["foreign_load"]} for a in attempts],
+        "first_step_s": first["t_first"],
+        "build_s": t_build,
+        "foreign_load_cores": best["foreign_load"],
+        "loadavg_before": best["load_before"],
+        "loadavg_after": best["load_after"],
+        "self_cpu_s": best["self_cpu"],
+        "attempts": [
+            {"wall_per_step_s": a["wall"] / steps, "foreign_load": a["foreign_load"]} for a in attempts
+        ],
     }
 
 
@@ -495,6 +653,7 @@ def clear_scene():
     the scene's interactions in YADE 2023.02a (the RSS stays): clear them and the
     bodies first, so the next scene starts from a clean heap."""
     from yade import O
+
     O.interactions.clear()
     O.bodies.clear()
     O.engines = []
@@ -507,24 +666,28 @@ def clear_scene():
 
 
 def fmt_mem(kb):
-    return f"{kb / 2 ** 20:.2f} GiB" if kb >= 2 ** 20 else f"{kb / 1024:.0f} MiB"
+    return f"{kb / 2 ** 20:.2f} GiB" if kb >= 2**20 else f"{kb / 1024:.0f} MiB"
 
 
 def markdown(runs):
     """runs: list of {particles, threads, results: {name: ..}}. On a DEM row, 'SPH/DEM' is the
     SPH pair's cost per real interaction over that DEM contact's."""
     out = []
-    out.append("| N | threads | model | bodies | real / total interactions | ms/step | steps/s | "
-               "ns per real (per total) interaction | SPH/DEM | B per real (per total) interaction | "
-               "peak RSS (scene's increase) | foreign load |")
+    out.append(
+        "| N | threads | model | bodies | real / total interactions | ms/step | steps/s | "
+        "ns per real (per total) interaction | SPH/DEM | B per real (per total) interaction | "
+        "peak RSS (scene's increase) | foreign load |"
+    )
     out.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for run in runs:
         for name, x in run["results"].items():
             pair = f"{x['pair_ns_per_real']:.0f} ({x['pair_ns_per_total']:.0f})"
             if x["kind"] == "sph":
                 label = "SPH"
-                pair += (f" = IL {x['interaction_loop_ns_per_real']:.0f}"
-                         f" + stress {x['stress_engine_ns_per_real']:.0f}")
+                pair += (
+                    f" = IL {x['interaction_loop_ns_per_real']:.0f}"
+                    f" + stress {x['stress_engine_ns_per_real']:.0f}"
+                )
             else:
                 label = f"DEM (verlet {x['info']['verletDist']:g})"
             ratio = x.get("ratio_sph_dem_per_real")
@@ -535,7 +698,8 @@ def markdown(runs):
                 f"{x['steps_per_s']:.2f} | {pair} | {'' if ratio is None else '%.2f' % ratio} | "
                 f"{x['bytes_per_interaction_real']:.0f} ({x['bytes_per_interaction_total']:.0f}) | "
                 f"{fmt_mem(x['peak_scene_kB'])} (+{fmt_mem(x['peak_scene_increase_kB'])}) | "
-                f"{x['foreign_load_cores']:.2f} |")
+                f"{x['foreign_load_cores']:.2f} |"
+            )
     return "\n".join(out)
 
 
@@ -561,6 +725,7 @@ def emit(doc, args):
 def session(args, log):
     from yade import O
     import yade.config
+
     results = {}
     for spec in args.models:
         results[spec[0]] = run_model(spec, args, log)
@@ -573,13 +738,21 @@ def session(args, log):
             ratio = q if ratio is None else ratio
             r["ratio_sph_dem_per_real"] = q
             r["ratio_sph_dem_per_total"] = results["sph"]["pair_ns_per_total"] / r["pair_ns_per_total"]
-            log(f"SPH/{name} (verletDist {r['info']['verletDist']}) cost per real interaction: {q:.2f}; "
+            log(
+                f"SPH/{name} (verletDist {r['info']['verletDist']}) cost per real interaction: {q:.2f}; "
                 f"memory per real interaction {results['sph']['bytes_per_interaction_real']:.0f} B vs "
-                f"{r['bytes_per_interaction_real']:.0f} B")
-    return {"particles": args.particles, "threads": O.numThreads, "results": results, "ratio_sph_dem_per_real": ratio,
-            "peak_process_kB": peak_rss_kb(),
-            "yade": getattr(yade.config, "version", "?"), "omp_num_threads_env": os.environ.get("OMP_NUM_THREADS"),
-            "plugin": plugin_info()}
+                f"{r['bytes_per_interaction_real']:.0f} B"
+            )
+    return {
+        "particles": args.particles,
+        "threads": O.numThreads,
+        "results": results,
+        "ratio_sph_dem_per_real": ratio,
+        "peak_process_kB": peak_rss_kb(),
+        "yade": getattr(yade.config, "version", "?"),
+        "omp_num_threads_env": os.environ.get("OMP_NUM_THREADS"),
+        "plugin": plugin_info(),
+    }
 
 
 def driver(args, argv, log):
@@ -608,7 +781,8 @@ def driver(args, argv, log):
 
         def relay(line, t=t):
             if line.startswith("[bench]"):
-                log(f"  (j{t}) " + line[len("[bench] "):].rstrip())
+                log(f"  (j{t}) " + line[len("[bench] ") :].rstrip())
+
         ran = child.run(cmd, env=child.child_env({"OMP_NUM_THREADS": str(t)}), on_line=relay, tail_lines=200)
         if ran.returncode != 0 or not os.path.getsize(out):
             sys.stderr.write("".join(line + "\n" for line in ran.tail))
@@ -625,9 +799,13 @@ def main(argv):
     def log(msg):
         say("[bench] " + msg)
 
-    doc = {"benchmark": "SPH pair vs DEM contact", "date": datetime.datetime.now().isoformat(timespec="seconds"),
-           "machine": machine(), "command": " ".join(["yade", "-x", "bench_sph_vs_dem.py"] + argv),
-           "settings": {k: v for k, v in vars(args).items() if k not in ("json", "markdown")}}
+    doc = {
+        "benchmark": "SPH pair vs DEM contact",
+        "date": datetime.datetime.now().isoformat(timespec="seconds"),
+        "machine": machine(),
+        "command": " ".join(["yade", "-x", "bench_sph_vs_dem.py"] + argv),
+        "settings": {k: v for k, v in vars(args).items() if k not in ("json", "markdown")},
+    }
     if args.threads:
         doc["runs"] = driver(args, argv, log)
     else:

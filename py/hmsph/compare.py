@@ -83,40 +83,97 @@ _LENGTHS = ("length", "width", "thickness", "spacing")
 
 # ------------------------------------------------------------------ command line
 
+
 def argument_parser() -> argparse.ArgumentParser:
     mm = 1e3
     d = DEFAULTS
     p = argparse.ArgumentParser(
         prog="yade scripts/compare.py",
         description="DEM versus SPH on the same drying Werribee bar: runs scripts/werribee.py "
-                    "and scripts/dem_werribee.py with the same options (each in its own YADE "
-                    "process), or reads their saved outputs, and writes a side-by-side table "
-                    "(comparison.md, comparison.json) and the two crack maps (comparison.png).",
+        "and scripts/dem_werribee.py with the same options (each in its own YADE "
+        "process), or reads their saved outputs, and writes a side-by-side table "
+        "(comparison.md, comparison.json) and the two crack maps (comparison.png).",
         epilog="Lengths are in mm. Model-specific options go through --sph-args and --dem-args, "
-               "e.g. --sph-args='--crack-threshold 0.3' --dem-args='--scatter 0.05'.")
+        "e.g. --sph-args='--crack-threshold 0.3' --dem-args='--scatter 0.05'.",
+    )
     a = p.add_argument
-    a("--thickness", type=float, default=d["thickness"] * mm, help="bar thickness h [mm] (default %(default)g)")
-    a("--spacing", type=float, default=d["spacing"] * mm, help="particle spacing = sphere diameter [mm] (default %(default)g)")
+    a(
+        "--thickness",
+        type=float,
+        default=d["thickness"] * mm,
+        help="bar thickness h [mm] (default %(default)g)",
+    )
+    a(
+        "--spacing",
+        type=float,
+        default=d["spacing"] * mm,
+        help="particle spacing = sphere diameter [mm] (default %(default)g)",
+    )
     a("--length", type=float, default=d["length"] * mm, help="bar length L [mm] (default %(default)g)")
     a("--width", type=float, default=d["width"] * mm, help="bar width b [mm] (default %(default)g)")
-    a("--shrinkage", type=float, default=d["shrinkage"], help="final volumetric shrinkage, negative (default %(default)g)")
+    a(
+        "--shrinkage",
+        type=float,
+        default=d["shrinkage"],
+        help="final volumetric shrinkage, negative (default %(default)g)",
+    )
     a("--duration", type=float, default=d["duration"], help="ramp time [s] (default %(default)g)")
-    a("--hold", type=float, default=d["hold"], help="time held at the final shrinkage [s] (default %(default)g)")
-    a("--gwc", type=float, default=d["gwc"], help="water content of the Werribee clay [%%] (default %(default)g)")
-    a("--damping", type=float, default=d["damping"], help="NewtonIntegrator local damping (default %(default)g)")
-    a("--density-scale", type=float, default=d["density_scale"],
-      help="mass scaling: density x k, time step x sqrt(k) (default %(default)g)")
+    a(
+        "--hold",
+        type=float,
+        default=d["hold"],
+        help="time held at the final shrinkage [s] (default %(default)g)",
+    )
+    a(
+        "--gwc",
+        type=float,
+        default=d["gwc"],
+        help="water content of the Werribee clay [%%] (default %(default)g)",
+    )
+    a(
+        "--damping",
+        type=float,
+        default=d["damping"],
+        help="NewtonIntegrator local damping (default %(default)g)",
+    )
+    a(
+        "--density-scale",
+        type=float,
+        default=d["density_scale"],
+        help="mass scaling: density x k, time step x sqrt(k) (default %(default)g)",
+    )
     a("--threads", type=int, default=d["threads"], help="OpenMP threads of each run (default %(default)d)")
-    a("--progress-period", type=float, default=d["progress_period"],
-      help="wall seconds between the runs' progress lines (default %(default)g)")
-    a("--sph-args", action="append", default=[], metavar="ARGS",
-      help="more options for scripts/werribee.py (one string, split like a shell; repeatable)")
-    a("--dem-args", action="append", default=[], metavar="ARGS",
-      help="more options for scripts/dem_werribee.py (one string, split like a shell; repeatable)")
-    a("--from-outputs", nargs=2, metavar=("SPH_DIR", "DEM_DIR"),
-      help="compare saved outputs (the --out folders of the two scripts) instead of running")
-    a("--yade", help="the yade command of the child runs (default: $HMSPH_YADE, else the build tree's "
-                     "yade-hmsph, else Debian's yade)")
+    a(
+        "--progress-period",
+        type=float,
+        default=d["progress_period"],
+        help="wall seconds between the runs' progress lines (default %(default)g)",
+    )
+    a(
+        "--sph-args",
+        action="append",
+        default=[],
+        metavar="ARGS",
+        help="more options for scripts/werribee.py (one string, split like a shell; repeatable)",
+    )
+    a(
+        "--dem-args",
+        action="append",
+        default=[],
+        metavar="ARGS",
+        help="more options for scripts/dem_werribee.py (one string, split like a shell; repeatable)",
+    )
+    a(
+        "--from-outputs",
+        nargs=2,
+        metavar=("SPH_DIR", "DEM_DIR"),
+        help="compare saved outputs (the --out folders of the two scripts) instead of running",
+    )
+    a(
+        "--yade",
+        help="the yade command of the child runs (default: $HMSPH_YADE, else the build tree's "
+        "yade-hmsph, else Debian's yade)",
+    )
     a("--timeout", type=float, default=None, help="wall seconds after which a run is stopped (default: none)")
     a("--out", default=None, help="output folder (default out/compare-h<h>-dx<dx>)")
     return p
@@ -147,7 +204,11 @@ def parse_options(argv=None) -> dict:
     o["from_outputs"] = [str(Path(p)) for p in ns.from_outputs] if ns.from_outputs else None
     o["yade"] = ns.yade
     o["timeout"] = ns.timeout
-    o["out"] = str(Path(ns.out)) if ns.out is not None else outputs.run_folder("compare", o["thickness"], o["spacing"])
+    o["out"] = (
+        str(Path(ns.out))
+        if ns.out is not None
+        else outputs.run_folder("compare", o["thickness"], o["spacing"])
+    )
     return o
 
 
@@ -193,11 +254,14 @@ def _scripts_dir() -> Path:
     for c in candidates:
         if all((c / s).is_file() for s in _SCRIPTS.values()):
             return c
-    raise RuntimeError("cannot find scripts/werribee.py and scripts/dem_werribee.py "
-                       f"(looked in {', '.join(str(c) for c in candidates)})")
+    raise RuntimeError(
+        "cannot find scripts/werribee.py and scripts/dem_werribee.py "
+        f"(looked in {', '.join(str(c) for c in candidates)})"
+    )
 
 
 # ------------------------------------------------------------------ child runs
+
 
 @dataclass
 class ModelResult:
@@ -205,16 +269,16 @@ class ModelResult:
 
     model: str
     out: Path
-    status: str = "ok"                 # "ok" or "failed"
-    reason: str | None = None          # why it failed
+    status: str = "ok"  # "ok" or "failed"
+    reason: str | None = None  # why it failed
     error_lines: list = field(default_factory=list)
     command: list | None = None
     exit_status: int | None = None
     process_wall_time_s: float | None = None
     process_cpu_time_s: float | None = None
     process_peak_memory_mb: float | None = None
-    load_average: list | None = None   # 1-minute load average at the start and the end
-    started: float | None = None       # time.time() when the child run started
+    load_average: list | None = None  # 1-minute load average at the start and the end
+    started: float | None = None  # time.time() when the child run started
     log: Path | None = None
     summary: dict | None = None
     maps: object = None
@@ -241,14 +305,16 @@ def run_child(model: str, opts: dict, *, yade=None, echo=print) -> ModelResult:
     out = outputs.make(Path(opts["out"]).resolve())
     res = ModelResult(model=model, out=out / _SUBDIR[model])
     yade = yade_command(opts.get("yade")) if yade is None else list(yade)
-    cmd = child.script_command(yade, _scripts_dir() / _SCRIPTS[model], child_arguments(model, opts),
-                               threads=int(opts["threads"]))
+    cmd = child.script_command(
+        yade, _scripts_dir() / _SCRIPTS[model], child_arguments(model, opts), threads=int(opts["threads"])
+    )
     res.command = cmd
     res.log = out / f"{_SUBDIR[model]}.log"
     echo(f"[{model}] {' '.join(shlex.quote(c) for c in cmd)}")
     res.started = time.time()
-    ran = child.run(cmd, on_line=lambda line: echo(f"[{model}] {line}"), log=res.log,
-                    timeout=opts.get("timeout"))
+    ran = child.run(
+        cmd, on_line=lambda line: echo(f"[{model}] {line}"), log=res.log, timeout=opts.get("timeout")
+    )
     res.process_wall_time_s = ran.wall_s
     res.process_cpu_time_s = ran.cpu_s
     res.process_peak_memory_mb = ran.peak_memory_mb
@@ -266,6 +332,7 @@ def run_child(model: str, opts: dict, *, yade=None, echo=print) -> ModelResult:
 
 # ------------------------------------------------------------------ outputs
 
+
 def read_vtk_spheres(path) -> dict:
     """Read a legacy ASCII VTK file written by YADE's ``export.VTKExporter.exportSpheres``:
     ``{"points": (n, 3), <scalar name>: (n,), <vector name>: (n, 3)}``."""
@@ -279,17 +346,17 @@ def read_vtk_spheres(path) -> dict:
         head = words[0].upper()
         if head == "POINTS":
             n = int(words[1])
-            data["points"] = np.loadtxt(lines[i:i + n], ndmin=2).reshape(n, 3)
+            data["points"] = np.loadtxt(lines[i : i + n], ndmin=2).reshape(n, 3)
             i += n
         elif head == "SCALARS":
             name = words[1]
             if i < len(lines) and lines[i].split()[:1] == ["LOOKUP_TABLE"]:
                 i += 1
-            data[name] = np.loadtxt(lines[i:i + n], ndmin=1).reshape(n)
+            data[name] = np.loadtxt(lines[i : i + n], ndmin=1).reshape(n)
             i += n
         elif head == "VECTORS":
             name = words[1]
-            data[name] = np.loadtxt(lines[i:i + n], ndmin=2).reshape(n, 3)
+            data[name] = np.loadtxt(lines[i : i + n], ndmin=2).reshape(n, 3)
             i += n
     if "points" not in data:
         raise ValueError(f"{path}: no POINTS in the VTK file")
@@ -316,8 +383,9 @@ def dem_maps(out_dir, summary: dict):
         if key not in v:
             raise ValueError(f"{files[-1]}: no '{key}' field")
     s = summary["sample"]
-    return dem.maps_from(v["points"] - v["displacement"], v["brokenBonds"], v["damage"],
-                         s["spacing_m"], s["footprint_m"])
+    return dem.maps_from(
+        v["points"] - v["displacement"], v["brokenBonds"], v["damage"], s["spacing_m"], s["footprint_m"]
+    )
 
 
 def read_outputs(res: ModelResult) -> ModelResult:
@@ -325,8 +393,9 @@ def read_outputs(res: ModelResult) -> ModelResult:
     the outputs, and the measures of those maps (:func:`hmsph.analysis.crack_measures`
     with its defaults). A missing or unreadable output makes the result failed."""
     from hmsph import analysis
+
     if not res.ok:
-        return res          # a failed run's folder may hold an earlier run's outputs
+        return res  # a failed run's folder may hold an earlier run's outputs
     path = res.out / "summary.json"
     if not path.is_file():
         res.status, res.reason = "failed", f"no summary.json in {res.out}"
@@ -349,8 +418,10 @@ def read_outputs(res: ModelResult) -> ModelResult:
         res.measures = analysis.crack_measures(res.maps)
         res.maps_source = "fields.npz" if res.model == "SPH" else "dem-spheres VTK"
         saved = res.summary.get("measures") or {}
-        res.measures_match_saved = all(saved.get(k) == res.measures.get(k) for k in
-                                       ("n_crack_pixels", "n_transverse_cracks", "n_segments", "n_clods"))
+        res.measures_match_saved = all(
+            saved.get(k) == res.measures.get(k)
+            for k in ("n_crack_pixels", "n_transverse_cracks", "n_segments", "n_clods")
+        )
     except (OSError, ValueError, KeyError) as e:
         # No maps: the saved measures only, and no figure.
         res.maps = None
@@ -360,6 +431,7 @@ def read_outputs(res: ModelResult) -> ModelResult:
 
 
 # ------------------------------------------------------------------ the table
+
 
 def _get(d, *keys):
     for k in keys:
@@ -377,6 +449,7 @@ def _measure(key, scale=1.0):
     def f(r):
         v = _get(r.measures, key)
         return None if v is None else v * scale
+
     return f
 
 
@@ -403,15 +476,33 @@ ROWS = [
     ("final_shrinkage", "final shrinkage", "", _summary_value("final_shrinkage"), ".4f"),
     ("cracked_particles", "cracked particles (crack rule)", "", _cracked_particles, "d"),
     ("n_transverse_cracks", "transverse cracks", "", _measure("n_transverse_cracks"), "d"),
-    ("transverse_spacing_mean_mm", "mean crack spacing", "mm", _measure("transverse_spacing_mean_m", 1e3), ".1f"),
-    ("transverse_spacing_ends_mm", "mean fragment length L/(n+1)", "mm", _measure("transverse_spacing_ends_m", 1e3), ".1f"),
+    (
+        "transverse_spacing_mean_mm",
+        "mean crack spacing",
+        "mm",
+        _measure("transverse_spacing_mean_m", 1e3),
+        ".1f",
+    ),
+    (
+        "transverse_spacing_ends_mm",
+        "mean fragment length L/(n+1)",
+        "mm",
+        _measure("transverse_spacing_ends_m", 1e3),
+        ".1f",
+    ),
     ("crack_intensity_factor", "crack intensity factor (CIF)", "", _measure("crack_intensity_factor"), ".3f"),
     ("total_crack_length_mm", "total crack length", "mm", _measure("total_crack_length_m", 1e3), ".0f"),
     ("mean_crack_width_mm", "mean crack width (map)", "mm", _measure("mean_crack_width_m", 1e3), ".2f"),
     ("n_segments", "crack segments", "", _measure("n_segments"), "d"),
     ("n_junctions", "crack junctions", "", _measure("n_junctions"), "d"),
     ("n_clods", "clods", "", _measure("n_clods"), "d"),
-    ("crack_depth_mean_mm", "mean crack depth from the top", "mm", _measure("crack_depth_mean_m", 1e3), ".1f"),
+    (
+        "crack_depth_mean_mm",
+        "mean crack depth from the top",
+        "mm",
+        _measure("crack_depth_mean_m", 1e3),
+        ".1f",
+    ),
     ("crack_depth_max_mm", "max crack depth from the top", "mm", _measure("crack_depth_max_m", 1e3), ".1f"),
 ]
 _LIVE_ONLY = {"process_wall_time_s", "process_cpu_time_s"}
@@ -420,8 +511,15 @@ _LIVE_ONLY = {"process_wall_time_s", "process_cpu_time_s"}
 def table_rows(results: dict, *, live: bool = True) -> list:
     """The table: a list of {key, label, unit, format, SPH, DEM}, values plain (None
     where a model failed or lacks the value). The first row is the status."""
-    rows = [{"key": "status", "label": "status", "unit": "", "format": "s",
-             **{m: ("ok" if results[m].ok else f"FAILED ({results[m].reason})") for m in MODELS}}]
+    rows = [
+        {
+            "key": "status",
+            "label": "status",
+            "unit": "",
+            "format": "s",
+            **{m: ("ok" if results[m].ok else f"FAILED ({results[m].reason})") for m in MODELS},
+        }
+    ]
     for key, label, unit, get, fmt in ROWS:
         if key in _LIVE_ONLY and not live:
             continue
@@ -463,7 +561,8 @@ def markdown(rows: list, results: dict, opts: dict, *, live: bool) -> str:
             f"Werribee bar {o['length']*1e3:g} x {o['width']*1e3:g} x {o['thickness']*1e3:g} mm, "
             f"spacing {o['spacing']*1e3:g} mm, GWC {o['gwc']:g} %, shrinkage {o['shrinkage']:g} over "
             f"{o['duration']:g} s (+{o['hold']:g} s hold), density x {o['density_scale']:g}, damping "
-            f"{o['damping']:g}, {o['threads']} thread(s) each, one run after the other ({when}).")
+            f"{o['damping']:g}, {o['threads']} thread(s) each, one run after the other ({when})."
+        )
         for m in MODELS:
             extra = o["sph_args"] if m == "SPH" else o["dem_args"]
             if extra:
@@ -483,42 +582,65 @@ def _notes(results: dict, live: bool) -> list:
     """The notes under the table: how the maps were measured, the crack rules, the
     machine's load, each model's cracks and counts, failures."""
     lines = []
-    lines.append("- Crack maps rebuilt from each run's outputs and measured with the same "
-                 "`hmsph.analysis.crack_measures` (doc/analysis.md). Crack rules: SPH "
-                 + _crack_rule_text(results["SPH"]) + "; DEM: " + dem.CRACK_RULE + ".")
-    lines.append("- First crack: SPH, the first particle with damage > 0; DEM, the first broken bond "
-                 "(both: the tensile strength reached somewhere).")
+    lines.append(
+        "- Crack maps rebuilt from each run's outputs and measured with the same "
+        "`hmsph.analysis.crack_measures` (doc/analysis.md). Crack rules: SPH "
+        + _crack_rule_text(results["SPH"])
+        + "; DEM: "
+        + dem.CRACK_RULE
+        + "."
+    )
+    lines.append(
+        "- First crack: SPH, the first particle with damage > 0; DEM, the first broken bond "
+        "(both: the tensile strength reached somewhere)."
+    )
     if live:
-        loads = "; ".join(f"{m} {results[m].load_average[0]:.1f} to {results[m].load_average[1]:.1f}"
-                          for m in MODELS if results[m].load_average)
-        lines.append(f"- Machine: {os.cpu_count()} cores; 1-minute load average at the start and the end "
-                     f"of each run: {loads}. Wall times include waiting for cores that other jobs use.")
+        loads = "; ".join(
+            f"{m} {results[m].load_average[0]:.1f} to {results[m].load_average[1]:.1f}"
+            for m in MODELS
+            if results[m].load_average
+        )
+        lines.append(
+            f"- Machine: {os.cpu_count()} cores; 1-minute load average at the start and the end "
+            f"of each run: {loads}. Wall times include waiting for cores that other jobs use."
+        )
     for m in MODELS:
         r = results[m]
         if r.ok and r.measures:
             pos = r.measures.get("transverse_crack_positions_m") or []
-            lines.append(f"- {m} transverse cracks at x = "
-                         + (", ".join(f"{p*1e3:.0f}" for p in pos) if pos else "(none)") + " mm.")
+            lines.append(
+                f"- {m} transverse cracks at x = "
+                + (", ".join(f"{p*1e3:.0f}" for p in pos) if pos else "(none)")
+                + " mm."
+            )
         if r.ok and r.summary:
             if m == "SPH":
-                lines.append(f"- SPH: {_get(r.summary, 'full_fractures')} particles fully fractured; "
-                             "first full fracture at shrinkage "
-                             f"{_fmt(_get(r.summary, 'sph', 'first_full_fracture_shrinkage'), '.5f')}.")
+                lines.append(
+                    f"- SPH: {_get(r.summary, 'full_fractures')} particles fully fractured; "
+                    "first full fracture at shrinkage "
+                    f"{_fmt(_get(r.summary, 'sph', 'first_full_fracture_shrinkage'), '.5f')}."
+                )
             else:
-                lines.append(f"- DEM: {_get(r.summary, 'broken_bonds')} broken bonds of "
-                             f"{_get(r.summary, 'dem', 'bonds_initial')}; first top-layer crack at shrinkage "
-                             f"{_fmt(_get(r.summary, 'dem', 'first_top_crack_shrinkage'), '.5f')}; "
-                             "bond fracture energy "
-                             f"{_fmt(_get(r.summary, 'dem', 'calibration', 'bond_fracture_energy'), '.3g')} N/m.")
+                lines.append(
+                    f"- DEM: {_get(r.summary, 'broken_bonds')} broken bonds of "
+                    f"{_get(r.summary, 'dem', 'bonds_initial')}; first top-layer crack at shrinkage "
+                    f"{_fmt(_get(r.summary, 'dem', 'first_top_crack_shrinkage'), '.5f')}; "
+                    "bond fracture energy "
+                    f"{_fmt(_get(r.summary, 'dem', 'calibration', 'bond_fracture_energy'), '.3g')} N/m."
+                )
         if not r.ok:
-            lines.append(f"- **{m} run failed: {r.reason}.**"
-                         + (f" Last lines: `{' / '.join(x.strip() for x in r.error_lines)}`" if r.error_lines else "")
-                         + (f" Log: `{r.log}`." if r.log else ""))
+            lines.append(
+                f"- **{m} run failed: {r.reason}.**"
+                + (f" Last lines: `{' / '.join(x.strip() for x in r.error_lines)}`" if r.error_lines else "")
+                + (f" Log: `{r.log}`." if r.log else "")
+            )
         elif r.maps is None:
             lines.append(f"- {m}: no crack maps ({r.maps_source}).")
         elif r.measures_match_saved is False:
-            lines.append(f"- {m}: the measures above differ from those in the run's own summary.json "
-                         "(written by another version of hmsph.analysis).")
+            lines.append(
+                f"- {m}: the measures above differ from those in the run's own summary.json "
+                "(written by another version of hmsph.analysis)."
+            )
     return lines
 
 
@@ -531,6 +653,7 @@ def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
     """Write comparison.md, comparison.json and comparison.png to ``opts["out"]``;
     returns the JSON document."""
     from hmsph import plots
+
     out = outputs.make(opts["out"])
     rows = table_rows(results, live=live)
     md = markdown(rows, results, opts, live=live)
@@ -538,22 +661,34 @@ def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
     figure = None
     ok_maps = [m for m in MODELS if results[m].maps is not None]
     o = opts
-    title_geo = (f"Werribee bar {o['length']*1e3:g} x {o['width']*1e3:g} x {o['thickness']*1e3:g} mm, "
-                 f"dx {o['spacing']*1e3:g} mm, shrinkage {o['shrinkage']:g}") if live else "DEM versus SPH"
+    title_geo = (
+        (
+            f"Werribee bar {o['length']*1e3:g} x {o['width']*1e3:g} x {o['thickness']*1e3:g} mm, "
+            f"dx {o['spacing']*1e3:g} mm, shrinkage {o['shrinkage']:g}"
+        )
+        if live
+        else "DEM versus SPH"
+    )
     counts = ", ".join(f"{m} {results[m].measures.get('n_transverse_cracks')}" for m in ok_maps)
     if len(ok_maps) == 2:
         figure = plots.save_comparison(
-            results["SPH"].maps, results["DEM"].maps, out / "comparison.png",
-            labels=("SPH", "DEM"), title=f"{title_geo}: transverse cracks {counts}",
+            results["SPH"].maps,
+            results["DEM"].maps,
+            out / "comparison.png",
+            labels=("SPH", "DEM"),
+            title=f"{title_geo}: transverse cracks {counts}",
             value_label="SPH: max damage; DEM: broken / initial bonds (black: cracked)",
-            figsize=(10.0, 6.5))
+            figsize=(10.0, 6.5),
+        )
     elif len(ok_maps) == 1:
         m = ok_maps[0]
         other = [x for x in MODELS if x != m][0]
         figure = plots.save_crack_maps(
-            results[m].maps, out / "comparison.png",
+            results[m].maps,
+            out / "comparison.png",
             title=f"{title_geo}: {m} only ({other} {results[other].reason or 'has no maps'})",
-            value_label="max damage" if m == "SPH" else "broken / initial bonds")
+            value_label="max damage" if m == "SPH" else "broken / initial bonds",
+        )
     doc = {
         "mode": "runs" if live else "from_outputs",
         "options": {k: v for k, v in opts.items()},
@@ -564,14 +699,19 @@ def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
     for m in MODELS:
         r = results[m]
         doc["models"][m] = {
-            "status": r.status, "reason": r.reason, "error_lines": r.error_lines,
-            "command": r.command, "exit_status": r.exit_status, "out": str(r.out),
+            "status": r.status,
+            "reason": r.reason,
+            "error_lines": r.error_lines,
+            "command": r.command,
+            "exit_status": r.exit_status,
+            "out": str(r.out),
             "log": None if r.log is None else str(r.log),
             "process_wall_time_s": r.process_wall_time_s,
             "process_cpu_time_s": r.process_cpu_time_s,
             "process_peak_memory_mb": r.process_peak_memory_mb,
             "load_average": r.load_average,
-            "maps_source": r.maps_source, "measures_match_saved": r.measures_match_saved,
+            "maps_source": r.maps_source,
+            "measures_match_saved": r.measures_match_saved,
             "measures": r.measures,
         }
     run_summary.save(doc, out / "comparison.json")
@@ -580,6 +720,7 @@ def write_outputs(results: dict, opts: dict, *, live: bool) -> dict:
 
 # ------------------------------------------------------------------ the whole thing
 
+
 def compare(opts: dict, *, echo=print) -> dict:
     """Run both models (or read ``opts["from_outputs"]``), write the comparison,
     print the table; returns {"doc": JSON document, "results": {model: ModelResult}}."""
@@ -587,7 +728,7 @@ def compare(opts: dict, *, echo=print) -> dict:
     results = {}
     if live:
         yade = yade_command(opts.get("yade"))
-        for m in ("DEM", "SPH"):            # the short run first
+        for m in ("DEM", "SPH"):  # the short run first
             results[m] = run_child(m, opts, yade=yade, echo=echo)
             read_outputs(results[m])
             r = results[m]
@@ -620,8 +761,10 @@ def compare(opts: dict, *, echo=print) -> dict:
         a, b = _fmt(r["SPH"], r["format"]), _fmt(r["DEM"], r["format"])
         echo(f"{label:{w}}  {a:>18}  {b:>18}")
     out = Path(opts["out"])
-    echo(f"compare: wrote {out / 'comparison.md'}, {out / 'comparison.json'}"
-         + (f", {doc['figure']}" if doc["figure"] else " (no figure: no crack maps)"))
+    echo(
+        f"compare: wrote {out / 'comparison.md'}, {out / 'comparison.json'}"
+        + (f", {doc['figure']}" if doc["figure"] else " (no figure: no crack maps)")
+    )
     return {"doc": doc, "results": results}
 
 

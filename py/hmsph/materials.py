@@ -101,10 +101,8 @@ class Material:
                 raise ValueError(f"{key} must be a positive finite number, got {value!r}")
         if not (isinstance(self.poisson, Real) and -1.0 < self.poisson < 0.5):
             raise ValueError(f"poisson must be in (-1, 0.5), got {self.poisson!r}")
-        if not (isinstance(self.friction_angle_deg, Real)
-                and 0.0 <= self.friction_angle_deg < 90.0):
-            raise ValueError(
-                f"friction_angle_deg must be in [0, 90), got {self.friction_angle_deg!r}")
+        if not (isinstance(self.friction_angle_deg, Real) and 0.0 <= self.friction_angle_deg < 90.0):
+            raise ValueError(f"friction_angle_deg must be in [0, 90), got {self.friction_angle_deg!r}")
 
     def as_dict(self) -> dict:
         """All fields as a plain dict (SI units; ``friction_angle_deg`` in degrees),
@@ -155,6 +153,7 @@ class Material:
 
 # ------------------------------------------------------------------ derived numbers
 
+
 def p_wave_speed(young: float, poisson: float, density: float) -> float:
     """P-wave speed sqrt((K + 4G/3)/rho) [m/s] from E [Pa], nu [-], rho [kg/m^3]."""
     m = young * (1.0 - poisson) / ((1.0 + poisson) * (1.0 - 2.0 * poisson))
@@ -163,7 +162,7 @@ def p_wave_speed(young: float, poisson: float, density: float) -> float:
 
 def characteristic_length(young: float, G_I: float, tensile_strength: float) -> float:
     """Hillerborg's characteristic length E G_I / sig_t**2 [m] (Pa, N/m, Pa in)."""
-    return young * G_I / tensile_strength ** 2
+    return young * G_I / tensile_strength**2
 
 
 def first_crack_strain(tensile_strength: float, young: float, poisson: float) -> float:
@@ -173,6 +172,7 @@ def first_crack_strain(tensile_strength: float, young: float, poisson: float) ->
 
 # ------------------------------------------------------------------- Werribee clay
 
+
 def _check_gwc(gwc) -> float:
     if isinstance(gwc, bool) or not isinstance(gwc, Real) or not math.isfinite(gwc):
         raise ValueError(f"gwc must be a finite water content in percent, got {gwc!r}")
@@ -180,7 +180,8 @@ def _check_gwc(gwc) -> float:
     if not lo <= gwc <= hi:
         raise ValueError(
             f"gwc={gwc!r} % is outside the range {lo:g}-{hi:g} % where the Werribee "
-            "clay laws are used (GWC is in percent: 80, not 0.8)")
+            "clay laws are used (GWC is in percent: 80, not 0.8)"
+        )
     return float(gwc)
 
 
@@ -221,7 +222,8 @@ def werribee_clay(gwc: float = 80.0, *, density: float | None = None) -> Materia
         G_I=g_i,
         G_II=g_i,
         density=slurry_density(gwc) if density is None else density,
-        gwc=gwc)
+        gwc=gwc,
+    )
 
 
 def gwc_from_shrinkage(volumetric_strain, gwc0: float = 80.0, gs: float = GS_WERRIBEE):
@@ -262,6 +264,7 @@ def werribee_clay_at_shrinkage(volumetric_strain: float, gwc0: float = 80.0) -> 
 
 # -------------------------------------------------------------------------- disc
 
+
 def disc_material(*, gwc_for_density: float = 80.0, density: float | None = None) -> Material:
     """The disc material of Rodriguez et al. (2007): E = 4 MPa, nu = 0.2,
     sig_t = 4 kPa, G_I = 0.4 N/m; C = sig_t, G_II = G_I, phi = 30 deg (C, G_II and
@@ -274,12 +277,19 @@ def disc_material(*, gwc_for_density: float = 80.0, density: float | None = None
     rho = slurry_density(gwc_for_density) if density is None else density
     return Material(
         name="Rodriguez et al. (2007) mining waste",
-        young=4.0e6, poisson=0.2, tensile_strength=4.0e3, cohesion=4.0e3,
-        friction_angle_deg=30.0, G_I=0.4, G_II=0.4, density=rho, gwc=None)
+        young=4.0e6,
+        poisson=0.2,
+        tensile_strength=4.0e3,
+        cohesion=4.0e3,
+        friction_angle_deg=30.0,
+        G_I=0.4,
+        G_II=0.4,
+        density=rho,
+        gwc=None,
+    )
 
 
-def linear_shrinkage(height, bottom: float, top: float, *, at_bottom: float = -0.01,
-                     at_top: float = -0.02):
+def linear_shrinkage(height, bottom: float, top: float, *, at_bottom: float = -0.01, at_top: float = -0.02):
     """Volumetric shrinkage varying linearly with height.
 
     Args:
@@ -311,7 +321,6 @@ def disc_shrinkage(sample, *, at_top: float = -0.02, at_bottom: float = -0.01) -
             ``is_virtual``).
     """
     layer = np.asarray(sample.layer, dtype=float)
-    out = linear_shrinkage(layer, 0.0, float(sample.nz - 1), at_bottom=at_bottom,
-                           at_top=at_top)
+    out = linear_shrinkage(layer, 0.0, float(sample.nz - 1), at_bottom=at_bottom, at_top=at_top)
     out[np.asarray(sample.is_virtual)] = 0.0
     return out

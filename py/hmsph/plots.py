@@ -27,18 +27,31 @@ def _extent_mm(extent):
 
 def _overlay(ax, mask, extent):
     if mask.any():
-        ax.imshow(np.ma.masked_where(~mask.T, np.ones(mask.T.shape)), origin="lower",
-                  extent=_extent_mm(extent), cmap=_CRACK, interpolation="nearest",
-                  aspect="equal", vmin=0, vmax=1)
+        ax.imshow(
+            np.ma.masked_where(~mask.T, np.ones(mask.T.shape)),
+            origin="lower",
+            extent=_extent_mm(extent),
+            cmap=_CRACK,
+            interpolation="nearest",
+            aspect="equal",
+            vmin=0,
+            vmax=1,
+        )
 
 
-def draw_top(ax, maps, *, cmap="copper_r", vmin=0.0, vmax=1.0, mark_cracks=True,
-             title=None):
+def draw_top(ax, maps, *, cmap="copper_r", vmin=0.0, vmax=1.0, mark_cracks=True, title=None):
     """Top view on ``ax``: the top particle of each column coloured by the maps'
     value field (e.g. damage), cracked pixels in black. Returns the image artist."""
-    im = ax.imshow(maps.top_value.T, origin="lower", extent=_extent_mm(maps.extent),
-                   cmap=cmap, vmin=vmin, vmax=vmax, interpolation="nearest",
-                   aspect="equal")
+    im = ax.imshow(
+        maps.top_value.T,
+        origin="lower",
+        extent=_extent_mm(maps.extent),
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        interpolation="nearest",
+        aspect="equal",
+    )
     if mark_cracks:
         _overlay(ax, maps.top, maps.extent)
     ax.set_xlabel("x [mm]")
@@ -48,15 +61,21 @@ def draw_top(ax, maps, *, cmap="copper_r", vmin=0.0, vmax=1.0, mark_cracks=True,
     return im
 
 
-def draw_side(ax, maps, *, cmap="copper_r", vmin=0.0, vmax=1.0, mark_cracks=False,
-              title=None):
+def draw_side(ax, maps, *, cmap="copper_r", vmin=0.0, vmax=1.0, mark_cracks=False, title=None):
     """Side view on ``ax``: each (x, z) cell coloured by the mean of the value field
     across the width, so a crack through the whole width is dark and a crack along the
     line of sight is faint; with ``mark_cracks``, cells holding any cracked particle
     in black. Returns the image artist."""
-    im = ax.imshow(maps.side_value.T, origin="lower", extent=_extent_mm(maps.side_extent),
-                   cmap=cmap, vmin=vmin, vmax=vmax, interpolation="nearest",
-                   aspect="equal")
+    im = ax.imshow(
+        maps.side_value.T,
+        origin="lower",
+        extent=_extent_mm(maps.side_extent),
+        cmap=cmap,
+        vmin=vmin,
+        vmax=vmax,
+        interpolation="nearest",
+        aspect="equal",
+    )
     if mark_cracks:
         _overlay(ax, maps.side, maps.side_extent)
     ax.set_xlabel("x [mm]")
@@ -79,8 +98,19 @@ def _elongated(maps):
     return max(nx, ny) > 2.5 * min(nx, ny)
 
 
-def save_crack_maps(maps, path, *, title=None, value_label="damage", figsize=(10.0, 4.0),
-                    dpi=100, vmin=0.0, vmax=1.0, cmap="copper_r", layout="auto") -> Path:
+def save_crack_maps(
+    maps,
+    path,
+    *,
+    title=None,
+    value_label="damage",
+    figsize=(10.0, 4.0),
+    dpi=100,
+    vmin=0.0,
+    vmax=1.0,
+    cmap="copper_r",
+    layout="auto",
+) -> Path:
     """Write a PNG with the top view and the side view of one crack map.
 
     Args:
@@ -106,9 +136,21 @@ def save_crack_maps(maps, path, *, title=None, value_label="damage", figsize=(10
     return _save(fig, path, dpi)
 
 
-def save_comparison(maps_a, maps_b, path, *, labels=("model A", "model B"), title=None,
-                    value_label="damage", figsize=(10.0, 6.0), dpi=100, layout="auto",
-                    vmin=0.0, vmax=1.0, cmap="copper_r") -> Path:
+def save_comparison(
+    maps_a,
+    maps_b,
+    path,
+    *,
+    labels=("model A", "model B"),
+    title=None,
+    value_label="damage",
+    figsize=(10.0, 6.0),
+    dpi=100,
+    layout="auto",
+    vmin=0.0,
+    vmax=1.0,
+    cmap="copper_r",
+) -> Path:
     """Write a PNG with two models' crack maps side by side (e.g. DEM and SPH).
 
     ``layout="columns"`` puts model A in the left column and B in the right (top view

@@ -74,27 +74,27 @@ __all__ = [
 KINDS = ("bar", "disc")
 
 _COMMON = {
-    "spacing": 0.002,          # m, particle spacing dx
-    "gwc": 80.0,               # % water content (Werribee clay; density of the disc)
-    "duration": 0.3,           # s, ramp time of the shrinkage (simulated, mass-scaled)
-    "hold": 0.0,               # s, held at the final shrinkage afterwards
-    "damping": 0.6,            # NewtonIntegrator local damping
-    "density_scale": 4.0,      # mass scaling: density x k, dt x sqrt(k)
-    "courant": 0.3,            # CFL number of SphTimeStepper
-    "threads": None,           # OpenMP threads; None: YADE's -j if given, else 2
-    "vtk_every": None,         # iterations between VTK frames; None: about vtk_frames
-    "vtk_frames": 20,          # frames of the VTK series when vtk_every is None
-    "crack_threshold": 0.2,    # cracked = maxDamage > threshold or fully fractured
-    "progress_period": 5.0,    # wall seconds between progress lines
-    "out": None,               # output folder; None: default_out()
+    "spacing": 0.002,  # m, particle spacing dx
+    "gwc": 80.0,  # % water content (Werribee clay; density of the disc)
+    "duration": 0.3,  # s, ramp time of the shrinkage (simulated, mass-scaled)
+    "hold": 0.0,  # s, held at the final shrinkage afterwards
+    "damping": 0.6,  # NewtonIntegrator local damping
+    "density_scale": 4.0,  # mass scaling: density x k, dt x sqrt(k)
+    "courant": 0.3,  # CFL number of SphTimeStepper
+    "threads": None,  # OpenMP threads; None: YADE's -j if given, else 2
+    "vtk_every": None,  # iterations between VTK frames; None: about vtk_frames
+    "vtk_frames": 20,  # frames of the VTK series when vtk_every is None
+    "crack_threshold": 0.2,  # cracked = maxDamage > threshold or fully fractured
+    "progress_period": 5.0,  # wall seconds between progress lines
+    "out": None,  # output folder; None: default_out()
 }
 
 #: Defaults of the command line and of :func:`run`, per kind (SI units).
 DEFAULTS = {
-    "bar": dict(_COMMON, length=0.25, width=0.03, thickness=0.008, shrinkage=-0.05,
-                duration=0.3),
-    "disc": dict(_COMMON, diameter=0.064, thickness=0.008, top_shrinkage=-0.02,
-                 bottom_shrinkage=-0.01, duration=0.1),
+    "bar": dict(_COMMON, length=0.25, width=0.03, thickness=0.008, shrinkage=-0.05, duration=0.3),
+    "disc": dict(
+        _COMMON, diameter=0.064, thickness=0.008, top_shrinkage=-0.02, bottom_shrinkage=-0.01, duration=0.1
+    ),
 }
 
 _LENGTHS = ("length", "width", "thickness", "diameter", "spacing")
@@ -102,6 +102,7 @@ _PROG = {"bar": "yade scripts/werribee.py", "disc": "yade scripts/disc.py"}
 
 
 # ------------------------------------------------------------------------- setup
+
 
 @dataclass
 class Setup:
@@ -156,12 +157,14 @@ class Setup:
         else:
             geo = f"disc D {d['diameter']*1e3:g} mm x {d['thickness']*1e3:g} mm"
             load = f"shrinkage {self.shrinkage_top:+.4g} (top) to {self.shrinkage_bottom:+.4g} (bottom)"
-        return (f"{geo}, spacing {s.spacing*1e3:g} mm: {s.n_real} particles + {s.n_virtual} virtual "
-                f"({s.nx} x {s.ny} x {s.nz}); {m.name}, E {m.young/1e6:.4g} MPa, sig_t "
-                f"{m.tensile_strength/1e3:.4g} kPa, G_I {m.G_I:.4g} N/m, density "
-                f"{m.density:.5g} kg/m^3 (x{o['density_scale']:g} mass scaling); {load} "
-                f"over {o['duration']:g} s (+{o['hold']:g} s hold), damping {o['damping']:g}, "
-                f"dt ~{self.dt_estimate:.3e} s, ~{self.steps_estimate} steps")
+        return (
+            f"{geo}, spacing {s.spacing*1e3:g} mm: {s.n_real} particles + {s.n_virtual} virtual "
+            f"({s.nx} x {s.ny} x {s.nz}); {m.name}, E {m.young/1e6:.4g} MPa, sig_t "
+            f"{m.tensile_strength/1e3:.4g} kPa, G_I {m.G_I:.4g} N/m, density "
+            f"{m.density:.5g} kg/m^3 (x{o['density_scale']:g} mass scaling); {load} "
+            f"over {o['duration']:g} s (+{o['hold']:g} s hold), damping {o['damping']:g}, "
+            f"dt ~{self.dt_estimate:.3e} s, ~{self.steps_estimate} steps"
+        )
 
 
 def default_out(kind: str, opts: dict) -> str:
@@ -177,6 +180,7 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     Raises ValueError naming the option for any bad value, before anything is built.
     """
     from hmsph import materials, samples
+
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
     o = dict(DEFAULTS[kind])
@@ -219,12 +223,23 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     if o["out"] is None:
         o["out"] = default_out(kind, o)
     o["out"] = str(o["out"])
-    return Setup(kind=kind, opts=o, sample=sample, material=mat, base_material=mat0,
-                 dt_estimate=dt, t_end=t_end, steps_estimate=steps, vtk_every=int(vtk_every),
-                 shrinkage_top=top, shrinkage_bottom=bottom)
+    return Setup(
+        kind=kind,
+        opts=o,
+        sample=sample,
+        material=mat,
+        base_material=mat0,
+        dt_estimate=dt,
+        t_end=t_end,
+        steps_estimate=steps,
+        vtk_every=int(vtk_every),
+        shrinkage_top=top,
+        shrinkage_bottom=bottom,
+    )
 
 
 # ---------------------------------------------------------------------- the run
+
 
 class Controller:
     """Called every iteration by a PyRunner: records the shrinkage at the first crack
@@ -234,6 +249,7 @@ class Controller:
 
     def __init__(self, run_, progress, progress_period, background):
         from yade import O
+
         self.O = O
         self.run = run_
         self.progress = progress
@@ -247,8 +263,8 @@ class Controller:
         self.history = []
         self.next_record = 0.0
         self.done = False
-        self.applied = 0.0      # ramp fraction the particles carry after this step
-        self._set = 0.0         # ramp fraction set for the next step
+        self.applied = 0.0  # ramp fraction the particles carry after this step
+        self._set = 0.0  # ramp fraction set for the next step
         self.wall_end = None
         self.end_iter = self.end_time = None
         self.error = None
@@ -264,14 +280,24 @@ class Controller:
         t = O.time - self.t0
         wall = self.clock.wall_s()
         eta = eta_s(wall, t / s.t_end if s.t_end > 0 else 1.0)
-        return (f"iter {O.iter:7d}  t {t:.4f}/{s.t_end:.4g} s  shrinkage {self.shrinkage():+.5f}"
-                f"/{s.shrinkage_top:+.4f}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
-                f"full fractures {st.nFullyFractured:6d}  wall {wall:7.1f} s  ETA {eta:6.1f} s")
+        return (
+            f"iter {O.iter:7d}  t {t:.4f}/{s.t_end:.4g} s  shrinkage {self.shrinkage():+.5f}"
+            f"/{s.shrinkage_top:+.4f}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
+            f"full fractures {st.nFullyFractured:6d}  wall {wall:7.1f} s  ETA {eta:6.1f} s"
+        )
 
     def record(self):
         O, st = self.O, self.run.stress
-        self.history.append([float(O.time - self.t0), float(self.shrinkage()), int(st.nCracked),
-                             int(st.nActiveCracks), int(st.nFullyFractured), float(st.maxDamage)])
+        self.history.append(
+            [
+                float(O.time - self.t0),
+                float(self.shrinkage()),
+                int(st.nCracked),
+                int(st.nActiveCracks),
+                int(st.nFullyFractured),
+                float(st.maxDamage),
+            ]
+        )
 
     def __call__(self):
         if self.done:
@@ -342,6 +368,7 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     SphShrinkageEngine, SphTimeStepper, SphVtkRecorder, the controller's PyRunner,
     NewtonIntegrator), the OpenMP threads of the engines."""
     import hmsph.scene as hs
+
     O, w = _yade()
     o = setup.opts
     t0 = time.time()
@@ -349,33 +376,49 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     mat = hs.material(setup.material)
     ids = hs.add_sample(setup.sample, mat)
     if setup.kind == "bar":
-        shrink = w.SphShrinkageEngine(mode="uniform", finalShrinkage=setup.shrinkage_top,
-                                      duration=o["duration"], label="sphShrinkage")
+        shrink = w.SphShrinkageEngine(
+            mode="uniform", finalShrinkage=setup.shrinkage_top, duration=o["duration"], label="sphShrinkage"
+        )
     else:
-        shrink = w.SphShrinkageEngine(mode="linear", topShrinkage=setup.shrinkage_top,
-                                      bottomShrinkage=setup.shrinkage_bottom,
-                                      zBottom=setup.z_bottom, zTop=setup.z_top,
-                                      duration=o["duration"], label="sphShrinkage")
+        shrink = w.SphShrinkageEngine(
+            mode="linear",
+            topShrinkage=setup.shrinkage_top,
+            bottomShrinkage=setup.shrinkage_bottom,
+            zBottom=setup.z_bottom,
+            zTop=setup.z_top,
+            duration=o["duration"],
+            label="sphShrinkage",
+        )
         if not setup.z_top > setup.z_bottom:  # one layer: uniform at the top value
             shrink.mode, shrink.finalShrinkage = "uniform", setup.shrinkage_top
     out = outputs.make(setup.out)
-    recorder = w.SphVtkRecorder(fileName=str(out / "sph-"), iterPeriod=setup.vtk_every,
-                                label="sphVtk")
+    recorder = w.SphVtkRecorder(fileName=str(out / "sph-"), iterPeriod=setup.vtk_every, label="sphVtk")
     runner = w.PyRunner(iterPeriod=1, label="sphRunControl")
-    O.engines = hs.engines(damping=o["damping"], shrinkage=shrink, courant=o["courant"],
-                           extra=[recorder, runner])
+    O.engines = hs.engines(
+        damping=o["damping"], shrinkage=shrink, courant=o["courant"], extra=[recorder, runner]
+    )
     available = int(O.numThreads)
     threads = available if o["threads"] is None else min(int(o["threads"]), available)
     if o["threads"] is not None and int(o["threads"]) > available:
-        print(f"hmsph: {o['threads']} threads asked for, YADE has {available} "
-              f"(start it with yade -j{o['threads']}); using {available}", file=sys.stderr)
+        print(
+            f"hmsph: {o['threads']} threads asked for, YADE has {available} "
+            f"(start it with yade -j{o['threads']}); using {available}",
+            file=sys.stderr,
+        )
     for e in O.engines:
         e.ompThreads = threads if threads < available else -1
     O.dt = setup.dt_estimate
     by_label = {getattr(e, "label", ""): e for e in O.engines}
-    r = Run(setup=setup, ids=list(ids), stress=by_label["sphStress"], shrink=shrink,
-            recorder=recorder, stepper=by_label["sphTimeStepper"], threads=threads,
-            build_time_s=time.time() - t0)
+    r = Run(
+        setup=setup,
+        ids=list(ids),
+        stress=by_label["sphStress"],
+        shrink=shrink,
+        recorder=recorder,
+        stepper=by_label["sphTimeStepper"],
+        threads=threads,
+        build_time_s=time.time() - t0,
+    )
     r.plugin = _plugin_info()  # read now: the library YADE loaded at start-up
     r.controller = Controller(r, progress, o["progress_period"], background)
     runner.command = callbacks.register("sphRunControl", r.controller)
@@ -395,18 +438,22 @@ def start(r: Run, *, background=False):
     O.run()
     O.wait()
     if not r.controller.done:
-        raise RuntimeError(f"the run stopped at t = {O.time:.4g} s before its end time "
-                           f"{r.setup.t_end:.4g} s (see the message above)")
+        raise RuntimeError(
+            f"the run stopped at t = {O.time:.4g} s before its end time "
+            f"{r.setup.t_end:.4g} s (see the message above)"
+        )
     return finish(r, progress=r.controller.progress)
 
 
 # ------------------------------------------------------------------- results
+
 
 def crack_fields(r: Run | None = None) -> dict:
     """Per real particle (sample order): ``refPos``, ``pos``, ``maxDamage``, ``damage``,
     ``fullFractures``, ``crackActive``, ``opening``, ``shrinkage``; from the current
     scene (``hmsph.scene.fields``)."""
     import hmsph.scene as hs
+
     f = hs.fields(include_boundary=False)
     if r is not None:
         ids = np.asarray(r.ids)[~np.asarray(r.setup.sample.is_virtual)]
@@ -441,18 +488,28 @@ def maps_from_outputs(fields: dict, summary: dict, crack_threshold: float | None
 
 def _maps_from(kind, fields, spacing, footprint, threshold):
     from hmsph import analysis
-    return analysis.crack_maps(np.asarray(fields["refPos"]), cracked(fields, threshold),
-                               value=np.asarray(fields["maxDamage"], dtype=float),
-                               opening=np.asarray(fields["opening"], dtype=float),
-                               spacing=spacing, footprint=footprint if kind == "bar" else None)
+
+    return analysis.crack_maps(
+        np.asarray(fields["refPos"]),
+        cracked(fields, threshold),
+        value=np.asarray(fields["maxDamage"], dtype=float),
+        opening=np.asarray(fields["opening"], dtype=float),
+        spacing=spacing,
+        footprint=footprint if kind == "bar" else None,
+    )
 
 
 def _title(kind, dims, spacing, shrinkage, measures):
     n_tc = measures.get("n_transverse_cracks")
-    return (f"SPH {kind}, h = {dims['thickness']*1e3:g} mm, dx = {spacing*1e3:g} mm, "
-            f"shrinkage {shrinkage:+.3f}"
-            + (f": {n_tc} transverse cracks" if n_tc is not None else
-               f": CIF {measures['crack_intensity_factor']:.3f}"))
+    return (
+        f"SPH {kind}, h = {dims['thickness']*1e3:g} mm, dx = {spacing*1e3:g} mm, "
+        f"shrinkage {shrinkage:+.3f}"
+        + (
+            f": {n_tc} transverse cracks"
+            if n_tc is not None
+            else f": CIF {measures['crack_intensity_factor']:.3f}"
+        )
+    )
 
 
 def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) -> dict:
@@ -461,12 +518,14 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     ``sph_crack_maps.png`` and the ``measures`` (and the crack rule) of summary.json.
     Returns the updated summary."""
     from hmsph import analysis, plots
+
     out = Path(out)
     summ = run_summary.load(out / "summary.json")
     f = dict(np.load(out / "fields.npz"))
     par = summ["parameters"]
-    thr = checks.in_range("crack_threshold",
-                          par["crack_threshold"] if crack_threshold is None else crack_threshold, 0, 1)
+    thr = checks.in_range(
+        "crack_threshold", par["crack_threshold"] if crack_threshold is None else crack_threshold, 0, 1
+    )
     maps = maps_from_outputs(f, summ, thr)
     sample = summ["sample"]
     measures = analysis.crack_measures(maps)
@@ -475,10 +534,14 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     par["crack_rule"] = _crack_rule(thr)
     summ["sph"]["cracked_particles_rule"] = int(cracked(f, thr).sum())
     if write:
-        plots.save_crack_maps(maps, out / "sph_crack_maps.png",
-                              title=_title(sample["kind"], sample["dims_m"], sample["spacing_m"],
-                                           summ["final_shrinkage"], measures),
-                              value_label="max damage (black: cracked)")
+        plots.save_crack_maps(
+            maps,
+            out / "sph_crack_maps.png",
+            title=_title(
+                sample["kind"], sample["dims_m"], sample["spacing_m"], summ["final_shrinkage"], measures
+            ),
+            value_label="max damage (black: cracked)",
+        )
         run_summary.save(summ, out / "summary.json")
     return summ
 
@@ -492,13 +555,18 @@ def _plugin_info() -> dict:
     when the scene is built, soon after YADE loaded its plugins)."""
     import datetime
     import hashlib
+
     try:
         from yade import config
+
         path = Path(config.libDir) / "libhmsph.so"
         data = path.read_bytes()
         mtime = datetime.datetime.fromtimestamp(path.stat().st_mtime, datetime.timezone.utc)
-        return {"path": str(path), "modified_utc": mtime.isoformat(timespec="seconds"),
-                "sha256": hashlib.sha256(data).hexdigest()}
+        return {
+            "path": str(path),
+            "modified_utc": mtime.isoformat(timespec="seconds"),
+            "sha256": hashlib.sha256(data).hexdigest(),
+        }
     except Exception as e:  # noqa: BLE001 - provenance only
         return {"error": str(e)}
 
@@ -527,21 +595,35 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
     sim = float((O.time if c.end_time is None else c.end_time) - c.t0)
     wall = float((c.wall_end or time.time()) - c.clock.wall0)
     sample = s.sample.summary()
-    sample.update({"footprint_m": [float(v) for v in s.sample.footprint],
-                   "base": "three layers of fixed virtual particles, three spacings beyond the footprint",
-                   "free_faces": "sides and top"})
+    sample.update(
+        {
+            "footprint_m": [float(v) for v in s.sample.footprint],
+            "base": "three layers of fixed virtual particles, three spacings beyond the footprint",
+            "free_faces": "sides and top",
+        }
+    )
     params = _parameters(r)
     out = run_summary.shared(
-        model="SPH", sample=sample, particles=s.sample.n_real, fixed_particles=s.sample.n_virtual,
-        interactions=O.interactions.countReal(), time_steps=steps,
-        dt_s=sim / steps if steps else O.dt, simulated_time_s=sim, wall_time_s=wall,
-        first_crack_shrinkage=c.first_crack, final_shrinkage=c.shrinkage())
-    out.update({
-        "full_fractures": int(r.stress.nFullyFractured),
-        "measures": measures,
-        "parameters": params,
-        "sph": _sph_details(r, fields),
-    })
+        model="SPH",
+        sample=sample,
+        particles=s.sample.n_real,
+        fixed_particles=s.sample.n_virtual,
+        interactions=O.interactions.countReal(),
+        time_steps=steps,
+        dt_s=sim / steps if steps else O.dt,
+        simulated_time_s=sim,
+        wall_time_s=wall,
+        first_crack_shrinkage=c.first_crack,
+        final_shrinkage=c.shrinkage(),
+    )
+    out.update(
+        {
+            "full_fractures": int(r.stress.nFullyFractured),
+            "measures": measures,
+            "parameters": params,
+            "sph": _sph_details(r, fields),
+        }
+    )
     return out
 
 
@@ -552,22 +634,30 @@ def _parameters(r: Run) -> dict:
     s = r.setup
     m, m0 = s.material, s.base_material
     params = {k: v for k, v in s.opts.items()}
-    params.update({
-        "material": m0.as_dict(),
-        "simulated_density_kg_m3": m.density,
-        "mass_scaling": f"density x {s.opts['density_scale']:g}: dt and all simulated times x "
-                        f"{math.sqrt(s.opts['density_scale']):.4g}",
-        "loading": ("uniform volumetric eigenstrain" if s.kind == "bar"
-                    else "volumetric eigenstrain linear over height (SphShrinkageEngine mode 'linear')"),
-        "shrinkage_top": s.shrinkage_top, "shrinkage_bottom": s.shrinkage_bottom,
-        "z_bottom_m": s.z_bottom, "z_top_m": s.z_top,
-        "crack_rule": _crack_rule(s.opts["crack_threshold"]),
-        "sph_material": _material_settings(r),
-        "threads": r.threads, "vtk_every": s.vtk_every,
-        "p_wave_speed_m_s": m.p_wave_speed,
-        "characteristic_length_m": m.characteristic_length,
-        "first_crack_strain_theory": 3 * m.first_crack_strain,
-    })
+    params.update(
+        {
+            "material": m0.as_dict(),
+            "simulated_density_kg_m3": m.density,
+            "mass_scaling": f"density x {s.opts['density_scale']:g}: dt and all simulated times x "
+            f"{math.sqrt(s.opts['density_scale']):.4g}",
+            "loading": (
+                "uniform volumetric eigenstrain"
+                if s.kind == "bar"
+                else "volumetric eigenstrain linear over height (SphShrinkageEngine mode 'linear')"
+            ),
+            "shrinkage_top": s.shrinkage_top,
+            "shrinkage_bottom": s.shrinkage_bottom,
+            "z_bottom_m": s.z_bottom,
+            "z_top_m": s.z_top,
+            "crack_rule": _crack_rule(s.opts["crack_threshold"]),
+            "sph_material": _material_settings(r),
+            "threads": r.threads,
+            "vtk_every": s.vtk_every,
+            "p_wave_speed_m_s": m.p_wave_speed,
+            "characteristic_length_m": m.characteristic_length,
+            "first_crack_strain_theory": 3 * m.first_crack_strain,
+        }
+    )
     return params
 
 
@@ -601,6 +691,7 @@ def finish(r: Run, *, progress=say) -> dict:
     ``fields.npz`` (per real particle, reference positions and crack state),
     ``sph_crack_maps.png`` (top and side view), ``summary.json``. Returns the summary."""
     from hmsph import analysis, plots
+
     O, _ = _yade()
     t0 = time.time()
     s = r.setup
@@ -615,8 +706,9 @@ def finish(r: Run, *, progress=say) -> dict:
     summ = summary(r, measures, f)
     n_tc = measures.get("n_transverse_cracks")
     title = _title(s.kind, s.sample.dims, s.sample.spacing, summ["final_shrinkage"], measures)
-    plots.save_crack_maps(maps, out / "sph_crack_maps.png", title=title,
-                          value_label="max damage (black: cracked)")
+    plots.save_crack_maps(
+        maps, out / "sph_crack_maps.png", title=title, value_label="max damage (black: cracked)"
+    )
     run_summary.save(summ, out / "summary.json")
     r.summary = summ
     if progress is not None:
@@ -625,10 +717,16 @@ def finish(r: Run, *, progress=say) -> dict:
         progress(
             f"done: {summ['time_steps']} steps, first crack at shrinkage "
             f"{summ['first_crack_shrinkage']}, {summ['full_fractures']} particles fully fractured, "
-            + (f"{n_tc} transverse cracks (mean spacing {sp*1e3:.1f} mm), " if n_tc and sp else
-               f"{n_tc} transverse cracks, " if n_tc is not None else "")
+            + (
+                f"{n_tc} transverse cracks (mean spacing {sp*1e3:.1f} mm), "
+                if n_tc and sp
+                else f"{n_tc} transverse cracks, "
+                if n_tc is not None
+                else ""
+            )
             + f"CIF {m['crack_intensity_factor']:.3f}, crack length {m['total_crack_length_m']*1e3:.0f} mm, "
-            f"{m['n_clods']} clods; wall {summ['wall_time_s']:.1f} s; outputs in {out}")
+            f"{m['n_clods']} clods; wall {summ['wall_time_s']:.1f} s; outputs in {out}"
+        )
     return summ
 
 
@@ -640,12 +738,15 @@ def run(kind: str, opts: dict | None = None, *, background=False, progress=say):
         progress(setup.describe())
     r = build(setup, progress=progress, background=background)
     if progress is not None:
-        progress(f"built in {r.build_time_s:.1f} s, {r.threads} thread(s); VTK every "
-                 f"{setup.vtk_every} iterations to {setup.out}")
+        progress(
+            f"built in {r.build_time_s:.1f} s, {r.threads} thread(s); VTK every "
+            f"{setup.vtk_every} iterations to {setup.out}"
+        )
     return start(r, background=background)
 
 
 # --------------------------------------------------------------- command line
+
 
 def argument_parser(kind: str, defaults: dict | None = None) -> argparse.ArgumentParser:
     """The command line of scripts/werribee.py (``kind="bar"``) or scripts/disc.py
@@ -655,51 +756,132 @@ def argument_parser(kind: str, defaults: dict | None = None) -> argparse.Argumen
     d.update(defaults or {})
     mm = 1e3
     if kind == "bar":
-        desc = ("A drying Werribee clay bar of Fracturing SPH particles (fixed base, free sides "
-                "and top): writes a VTK time series, crack maps (PNG) and summary.json to --out.")
+        desc = (
+            "A drying Werribee clay bar of Fracturing SPH particles (fixed base, free sides "
+            "and top): writes a VTK time series, crack maps (PNG) and summary.json to --out."
+        )
     else:
-        desc = ("A drying disc (Rodriguez et al. 2007 material) of Fracturing SPH particles, fixed "
-                "bottom, shrinkage linear over height: writes a VTK time series, crack maps (PNG) "
-                "and summary.json to --out.")
-    p = argparse.ArgumentParser(prog=_PROG[kind], description=desc,
-                                epilog="Loaded in an interactive yade session (no -x), the run goes "
-                                       "on in the background and the 3D view shows the damage.")
+        desc = (
+            "A drying disc (Rodriguez et al. 2007 material) of Fracturing SPH particles, fixed "
+            "bottom, shrinkage linear over height: writes a VTK time series, crack maps (PNG) "
+            "and summary.json to --out."
+        )
+    p = argparse.ArgumentParser(
+        prog=_PROG[kind],
+        description=desc,
+        epilog="Loaded in an interactive yade session (no -x), the run goes "
+        "on in the background and the 3D view shows the damage.",
+    )
     a = p.add_argument
     a("--thickness", type=float, default=d["thickness"] * mm, help="thickness h [mm] (default %(default)g)")
-    a("--spacing", type=float, default=d["spacing"] * mm, help="particle spacing dx [mm] (default %(default)g)")
+    a(
+        "--spacing",
+        type=float,
+        default=d["spacing"] * mm,
+        help="particle spacing dx [mm] (default %(default)g)",
+    )
     if kind == "bar":
         a("--length", type=float, default=d["length"] * mm, help="bar length L [mm] (default %(default)g)")
         a("--width", type=float, default=d["width"] * mm, help="bar width b [mm] (default %(default)g)")
-        a("--shrinkage", type=float, default=d["shrinkage"],
-          help="final volumetric shrinkage, negative (default %(default)g)")
-        a("--gwc", type=float, default=d["gwc"],
-          help="gravimetric water content of the Werribee clay [%%] (default %(default)g)")
+        a(
+            "--shrinkage",
+            type=float,
+            default=d["shrinkage"],
+            help="final volumetric shrinkage, negative (default %(default)g)",
+        )
+        a(
+            "--gwc",
+            type=float,
+            default=d["gwc"],
+            help="gravimetric water content of the Werribee clay [%%] (default %(default)g)",
+        )
     else:
-        a("--diameter", type=float, default=d["diameter"] * mm, help="disc diameter D [mm] (default %(default)g)")
-        a("--top-shrinkage", type=float, default=d["top_shrinkage"],
-          help="final volumetric shrinkage of the top layer, negative (default %(default)g)")
-        a("--bottom-shrinkage", type=float, default=d["bottom_shrinkage"],
-          help="final volumetric shrinkage of the bottom layer, negative (default %(default)g)")
-        a("--gwc", type=float, default=d["gwc"],
-          help="water content [%%] whose saturated-slurry density the disc takes (default %(default)g)")
-    a("--duration", type=float, default=d["duration"], help="ramp time of the shrinkage [s] (default %(default)g)")
-    a("--hold", type=float, default=d["hold"], help="time held at the final shrinkage [s] (default %(default)g)")
-    a("--damping", type=float, default=d["damping"], help="local damping of NewtonIntegrator (default %(default)g)")
-    a("--density-scale", type=float, default=d["density_scale"],
-      help="mass scaling: density x k, time step x sqrt(k) (default %(default)g)")
+        a(
+            "--diameter",
+            type=float,
+            default=d["diameter"] * mm,
+            help="disc diameter D [mm] (default %(default)g)",
+        )
+        a(
+            "--top-shrinkage",
+            type=float,
+            default=d["top_shrinkage"],
+            help="final volumetric shrinkage of the top layer, negative (default %(default)g)",
+        )
+        a(
+            "--bottom-shrinkage",
+            type=float,
+            default=d["bottom_shrinkage"],
+            help="final volumetric shrinkage of the bottom layer, negative (default %(default)g)",
+        )
+        a(
+            "--gwc",
+            type=float,
+            default=d["gwc"],
+            help="water content [%%] whose saturated-slurry density the disc takes (default %(default)g)",
+        )
+    a(
+        "--duration",
+        type=float,
+        default=d["duration"],
+        help="ramp time of the shrinkage [s] (default %(default)g)",
+    )
+    a(
+        "--hold",
+        type=float,
+        default=d["hold"],
+        help="time held at the final shrinkage [s] (default %(default)g)",
+    )
+    a(
+        "--damping",
+        type=float,
+        default=d["damping"],
+        help="local damping of NewtonIntegrator (default %(default)g)",
+    )
+    a(
+        "--density-scale",
+        type=float,
+        default=d["density_scale"],
+        help="mass scaling: density x k, time step x sqrt(k) (default %(default)g)",
+    )
     a("--courant", type=float, default=d["courant"], help="CFL number of the time step (default %(default)g)")
-    a("--threads", type=int, default=d["threads"],
-      help="OpenMP threads (default: yade's -j if given, else 2); "
-           "YADE is restarted with -jN if it has fewer")
-    a("--vtk-every", type=int, default=d["vtk_every"],
-      help="iterations between VTK frames, 0 for the final state only (default: about --vtk-frames frames)")
-    a("--vtk-frames", type=int, default=d["vtk_frames"], help="VTK frames when --vtk-every is not given (default %(default)d)")
-    a("--crack-threshold", type=float, default=d["crack_threshold"],
-      help="a particle is cracked in the maps if maxDamage > this or it fractured fully "
-           "(default %(default)g)")
-    a("--progress-period", type=float, default=d["progress_period"],
-      help="wall seconds between progress lines (default %(default)g)")
-    a("--out", default=d["out"], help="output folder (default out/werribee-h<h>-dx<dx> or out/disc-h<h>-dx<dx>)")
+    a(
+        "--threads",
+        type=int,
+        default=d["threads"],
+        help="OpenMP threads (default: yade's -j if given, else 2); "
+        "YADE is restarted with -jN if it has fewer",
+    )
+    a(
+        "--vtk-every",
+        type=int,
+        default=d["vtk_every"],
+        help="iterations between VTK frames, 0 for the final state only (default: about --vtk-frames frames)",
+    )
+    a(
+        "--vtk-frames",
+        type=int,
+        default=d["vtk_frames"],
+        help="VTK frames when --vtk-every is not given (default %(default)d)",
+    )
+    a(
+        "--crack-threshold",
+        type=float,
+        default=d["crack_threshold"],
+        help="a particle is cracked in the maps if maxDamage > this or it fractured fully "
+        "(default %(default)g)",
+    )
+    a(
+        "--progress-period",
+        type=float,
+        default=d["progress_period"],
+        help="wall seconds between progress lines (default %(default)g)",
+    )
+    a(
+        "--out",
+        default=d["out"],
+        help="output folder (default out/werribee-h<h>-dx<dx> or out/disc-h<h>-dx<dx>)",
+    )
     return p
 
 
@@ -754,13 +936,19 @@ def main(kind: str, argv=None):
     background = _interactive()
     print(setup.describe(), flush=True)
     r = build(setup, background=background)
-    print(f"built in {r.build_time_s:.1f} s, {r.threads} thread(s); VTK every {setup.vtk_every} "
-          f"iterations; outputs to {setup.out}", flush=True)
+    print(
+        f"built in {r.build_time_s:.1f} s, {r.threads} thread(s); VTK every {setup.vtk_every} "
+        f"iterations; outputs to {setup.out}",
+        flush=True,
+    )
     if background:
         _open_view()
         start(r, background=True)
-        print("running in the background: O.pause() to pause, O.run() to go on; the outputs "
-              "are written when the run reaches its end time", flush=True)
+        print(
+            "running in the background: O.pause() to pause, O.run() to go on; the outputs "
+            "are written when the run reaches its end time",
+            flush=True,
+        )
         return r
     try:
         return start(r, background=False)
@@ -773,9 +961,11 @@ def _open_view():
     """Open YADE's 3D view if a display is available (particles coloured by damage)."""
     try:
         import yade.runtime as rt
+
         if not getattr(rt, "hasDisplay", False):
             return
         from yade import qt
+
         qt.View()
     except Exception as e:  # noqa: BLE001 - the run goes on without a view
         print(f"hmsph: no 3D view ({e})", file=sys.stderr)

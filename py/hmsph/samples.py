@@ -137,7 +137,7 @@ class Sample:
     @property
     def particle_volume(self) -> float:
         """Volume of one particle, dx**3 [m^3]."""
-        return self.spacing ** 3
+        return self.spacing**3
 
     @property
     def top(self) -> float:
@@ -167,6 +167,7 @@ class Sample:
 
 # --------------------------------------------------------------------------- checks
 
+
 def _check_length(name: str, value) -> float:
     """Return value as float if it is a positive finite length, else raise ValueError."""
     if isinstance(value, bool) or not isinstance(value, Real):
@@ -182,7 +183,8 @@ def _check_spacing_fits(spacing: float, **dims: float) -> None:
         if spacing > value * (1.0 + 1e-12):
             raise ValueError(
                 f"spacing={spacing!r} m is larger than {name}={value!r} m; "
-                f"the sample needs at least one particle across its {name}")
+                f"the sample needs at least one particle across its {name}"
+            )
 
 
 def _check_count(n: int, max_particles) -> None:
@@ -191,7 +193,8 @@ def _check_count(n: int, max_particles) -> None:
         raise ValueError(
             f"the sample would have {n:,} particles, more than max_particles={limit:,}; "
             "lengths are in metres (0.25, not 250) -- check the units, use a larger "
-            "spacing, or raise max_particles")
+            "spacing, or raise max_particles"
+        )
 
 
 def _nanometres(value: float) -> int:
@@ -199,6 +202,7 @@ def _nanometres(value: float) -> int:
 
 
 # ------------------------------------------------------------------------ counting
+
 
 def grid_count(length: float, spacing: float) -> int:
     """Number of lattice cells of size ``spacing`` along ``length`` (both in metres).
@@ -252,8 +256,15 @@ def _block(xs, ys, zs) -> np.ndarray:
 
 # ------------------------------------------------------------------------ builders
 
-def werribee_bar(length: float = 0.25, width: float = 0.03, thickness: float = 0.016,
-                 spacing: float = 0.001, *, max_particles: int | None = None) -> Sample:
+
+def werribee_bar(
+    length: float = 0.25,
+    width: float = 0.03,
+    thickness: float = 0.016,
+    spacing: float = 0.001,
+    *,
+    max_particles: int | None = None,
+) -> Sample:
     """The Werribee clay bar of the bar tests (doc/werribee.md), as particle arrays.
 
     Args:
@@ -285,28 +296,44 @@ def werribee_bar(length: float = 0.25, width: float = 0.03, thickness: float = 0
     _check_count(nx * ny * nz + nbx * nby * nbz, max_particles)
 
     cx, cy = 0.5 * length, 0.5 * width
-    real = _block(_centred(nx, spacing, cx), _centred(ny, spacing, cy),
-                  _layers_z(nz, spacing, below=False))
-    virtual = _block(_centred(nbx, spacing, cx), _centred(nby, spacing, cy),
-                     _layers_z(nbz, spacing, below=True))
+    real = _block(_centred(nx, spacing, cx), _centred(ny, spacing, cy), _layers_z(nz, spacing, below=False))
+    virtual = _block(
+        _centred(nbx, spacing, cx), _centred(nby, spacing, cy), _layers_z(nbz, spacing, below=True)
+    )
     real_layer = np.tile(np.arange(nz), nx * ny)
     virtual_layer = np.tile(-1 - np.arange(nbz), nbx * nby)
 
     positions = np.vstack([real, virtual])
     is_virtual = np.zeros(len(positions), dtype=bool)
-    is_virtual[len(real):] = True
-    footprint = (cx - 0.5 * nx * spacing, cx + 0.5 * nx * spacing,
-                 cy - 0.5 * ny * spacing, cy + 0.5 * ny * spacing)
+    is_virtual[len(real) :] = True
+    footprint = (
+        cx - 0.5 * nx * spacing,
+        cx + 0.5 * nx * spacing,
+        cy - 0.5 * ny * spacing,
+        cy + 0.5 * ny * spacing,
+    )
     return Sample(
-        kind="bar", positions=positions, is_virtual=is_virtual, spacing=spacing,
+        kind="bar",
+        positions=positions,
+        is_virtual=is_virtual,
+        spacing=spacing,
         dims={"length": length, "width": width, "thickness": thickness},
-        nx=nx, ny=ny, nz=nz, boundary_counts=(nbx, nby, nbz),
+        nx=nx,
+        ny=ny,
+        nz=nz,
+        boundary_counts=(nbx, nby, nbz),
         layer=np.concatenate([real_layer, virtual_layer]).astype(np.int64),
-        footprint=footprint)
+        footprint=footprint,
+    )
 
 
-def disc(diameter: float = 0.064, thickness: float = 0.008, spacing: float = 0.001, *,
-         max_particles: int | None = None) -> Sample:
+def disc(
+    diameter: float = 0.064,
+    thickness: float = 0.008,
+    spacing: float = 0.001,
+    *,
+    max_particles: int | None = None,
+) -> Sample:
     """The disc of the disc tests (Rodriguez et al. 2007), as particle arrays.
 
     The axis is the z axis through the origin, the base at z = 0. Real particles are the
@@ -335,29 +362,35 @@ def disc(diameter: float = 0.064, thickness: float = 0.008, spacing: float = 0.0
     nb = n + 2 * BOUNDARY_LAYERS
     nbz = BOUNDARY_LAYERS
     radius = 0.5 * diameter
-    estimate = math.ceil(math.pi * (0.5 * n + 1) ** 2) * nz \
-        + math.ceil(math.pi * (0.5 * nb + 1) ** 2) * nbz
+    estimate = math.ceil(math.pi * (0.5 * n + 1) ** 2) * nz + math.ceil(math.pi * (0.5 * nb + 1) ** 2) * nbz
     _check_count(estimate, max_particles)
 
     def cut(count, r_max, zs, layers):
         xy = _centred(count, spacing, 0.0)
         X, Y = np.meshgrid(xy, xy, indexing="ij")
-        keep = X ** 2 + Y ** 2 <= r_max ** 2 * (1.0 + 1e-12)
+        keep = X**2 + Y**2 <= r_max**2 * (1.0 + 1e-12)
         cols = np.column_stack([X[keep], Y[keep]])
-        pos = np.column_stack([np.repeat(cols, len(zs), axis=0),
-                               np.tile(zs, len(cols))])
+        pos = np.column_stack([np.repeat(cols, len(zs), axis=0), np.tile(zs, len(cols))])
         return pos, np.tile(layers, len(cols))
 
     real, real_layer = cut(n, radius, _layers_z(nz, spacing, below=False), np.arange(nz))
-    virtual, virtual_layer = cut(nb, radius + BOUNDARY_LAYERS * spacing,
-                                 _layers_z(nbz, spacing, below=True), -1 - np.arange(nbz))
+    virtual, virtual_layer = cut(
+        nb, radius + BOUNDARY_LAYERS * spacing, _layers_z(nbz, spacing, below=True), -1 - np.arange(nbz)
+    )
     positions = np.vstack([real, virtual])
     is_virtual = np.zeros(len(positions), dtype=bool)
-    is_virtual[len(real):] = True
+    is_virtual[len(real) :] = True
     half = 0.5 * n * spacing
     return Sample(
-        kind="disc", positions=positions, is_virtual=is_virtual, spacing=spacing,
+        kind="disc",
+        positions=positions,
+        is_virtual=is_virtual,
+        spacing=spacing,
         dims={"diameter": diameter, "thickness": thickness},
-        nx=n, ny=n, nz=nz, boundary_counts=(nb, nb, nbz),
+        nx=n,
+        ny=n,
+        nz=nz,
+        boundary_counts=(nb, nb, nbz),
         layer=np.concatenate([real_layer, virtual_layer]).astype(np.int64),
-        footprint=(-half, half, -half, half))
+        footprint=(-half, half, -half, half),
+    )

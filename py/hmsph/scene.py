@@ -20,11 +20,15 @@ def _yade():
     try:
         from yade import O, wrapper
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("hmsph.scene needs YADE: run inside `yade`, or import yade first "
-                          "(Debian's /usr/bin/python3 with PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py)") from e
+        raise ImportError(
+            "hmsph.scene needs YADE: run inside `yade`, or import yade first "
+            "(Debian's /usr/bin/python3 with PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py)"
+        ) from e
     if not hasattr(wrapper, "SphParticle"):
-        raise ImportError("YADE is running without the hmsph plugin (libhmsph.so not found in yade.config.libDir); "
-                          "install it (cmake --install build) or run through build/yade-hmsph")
+        raise ImportError(
+            "YADE is running without the hmsph plugin (libhmsph.so not found in yade.config.libDir); "
+            "install it (cmake --install build) or run through build/yade-hmsph"
+        )
     return O, wrapper
 
 
@@ -37,8 +41,15 @@ def material(props=None, **overrides):
     kw = {}
     if props is not None:
         d = props.as_dict() if hasattr(props, "as_dict") else dict(props)
-        names = {"young": "young", "poisson": "poisson", "density": "density", "tensile_strength": "tensileStrength",
-                 "cohesion": "cohesion", "G_I": "fractureEnergyI", "G_II": "fractureEnergyII"}
+        names = {
+            "young": "young",
+            "poisson": "poisson",
+            "density": "density",
+            "tensile_strength": "tensileStrength",
+            "cohesion": "cohesion",
+            "G_I": "fractureEnergyI",
+            "G_II": "fractureEnergyII",
+        }
         for src, dst in names.items():
             if src in d and d[src] is not None:
                 kw[dst] = float(d[src])
@@ -66,7 +77,7 @@ def particle(center, spacing, mat, boundary=False):
     b.material = mat
     b.state = mat.newAssocState()
     b.state.pos = b.state.refPos = c
-    b.state.mass = mat.density * dx ** 3
+    b.state.mass = mat.density * dx**3
     b.state.rho = mat.density
     b.state.inertia = (1, 1, 1)  # rotations play no part; keeps NewtonIntegrator well-defined
     b.state.effectiveSize = mat.effectiveSizeRatio * mat.smoothingRatio * dx
@@ -89,8 +100,10 @@ def add_sample(sample, mat, boundary_material=None, shrinkage=None):
     if shrinkage is not None:
         shrinkage = np.asarray(shrinkage, dtype=float)
         if shrinkage.shape not in ((len(pos),), ((~virt).sum(),)):
-            raise ValueError(f"shrinkage must have one value per particle ({len(pos)}) or per real particle "
-                             f"({(~virt).sum()}), got shape {shrinkage.shape}")
+            raise ValueError(
+                f"shrinkage must have one value per particle ({len(pos)}) or per real particle "
+                f"({(~virt).sum()}), got shape {shrinkage.shape}"
+            )
         if not np.all(np.isfinite(shrinkage)):
             raise ValueError("shrinkage must be finite")
         if shrinkage.shape[0] != len(pos):
@@ -117,12 +130,17 @@ def engines(damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0
     the collider's candidate pairs (cube of side 4h + 2 verlet) close to the real ones."""
     O, w = _yade()
     damping = checks.in_range("damping", damping, 0, 1)
-    e = [w.ForceResetter(),
-         w.InsertionSortCollider([w.Bo1_SphParticle_Aabb()], verletDist=float(verlet), label="collider"),
-         w.InteractionLoop([w.Ig2_SphParticle_SphParticle_SphGeom()],
-                           [w.Ip2_FracturingSphMat_FracturingSphMat_SphPhys()],
-                           [w.Law2_SphGeom_SphPhys_FracturingSph()], label="interactions"),
-         w.SphStressEngine(label="sphStress")]
+    e = [
+        w.ForceResetter(),
+        w.InsertionSortCollider([w.Bo1_SphParticle_Aabb()], verletDist=float(verlet), label="collider"),
+        w.InteractionLoop(
+            [w.Ig2_SphParticle_SphParticle_SphGeom()],
+            [w.Ip2_FracturingSphMat_FracturingSphMat_SphPhys()],
+            [w.Law2_SphGeom_SphPhys_FracturingSph()],
+            label="interactions",
+        ),
+        w.SphStressEngine(label="sphStress"),
+    ]
     if shrinkage is not None:
         e.append(shrinkage)
     e.append(w.SphTimeStepper(courant=courant, label="sphTimeStepper"))
@@ -146,8 +164,24 @@ def fields(include_boundary=False):
     """Per-particle numpy arrays of the current scene: id, pos, refPos, vel, stress (N x 3 x 3),
     damage, maxDamage, fullFractures, crackActive, crackNormal, opening, isBoundary."""
     O, w = _yade()
-    out = {k: [] for k in ("id", "pos", "refPos", "vel", "stress", "damage", "maxDamage", "fullFractures",
-                           "crackActive", "crackNormal", "opening", "isBoundary", "shrinkage")}
+    out = {
+        k: []
+        for k in (
+            "id",
+            "pos",
+            "refPos",
+            "vel",
+            "stress",
+            "damage",
+            "maxDamage",
+            "fullFractures",
+            "crackActive",
+            "crackNormal",
+            "opening",
+            "isBoundary",
+            "shrinkage",
+        )
+    }
     for b in O.bodies:
         if not isinstance(b.shape, w.SphParticle):
             continue

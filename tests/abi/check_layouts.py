@@ -15,12 +15,47 @@ import sys
 import tempfile
 from pathlib import Path
 
-HEADERS = ["Bound", "Engine", "Functor", "Interaction", "Material", "Omega", "Scene", "Shape", "State", "Body"]
+HEADERS = [
+    "Bound",
+    "Engine",
+    "Functor",
+    "Interaction",
+    "Material",
+    "Omega",
+    "Scene",
+    "Shape",
+    "State",
+    "Body",
+]
 # Classes with a vtable whose layout the dump must contain (a virtual call forces it).
-POLYMORPHIC = ["Factorable", "Serializable", "Indexable", "Shape", "Sphere", "Material", "ElastMat", "FrictMat",
-               "State", "Bound", "Aabb", "IGeom", "IPhys", "Interaction", "Body", "BodyContainer",
-               "InteractionContainer", "Scene", "Engine", "GlobalEngine", "Functor", "BoundFunctor",
-               "IGeomFunctor", "IPhysFunctor", "LawFunctor", "ClassFactory"]
+POLYMORPHIC = [
+    "Factorable",
+    "Serializable",
+    "Indexable",
+    "Shape",
+    "Sphere",
+    "Material",
+    "ElastMat",
+    "FrictMat",
+    "State",
+    "Bound",
+    "Aabb",
+    "IGeom",
+    "IPhys",
+    "Interaction",
+    "Body",
+    "BodyContainer",
+    "InteractionContainer",
+    "Scene",
+    "Engine",
+    "GlobalEngine",
+    "Functor",
+    "BoundFunctor",
+    "IGeomFunctor",
+    "IPhysFunctor",
+    "LawFunctor",
+    "ClassFactory",
+]
 # Records without vtables (layout only).
 PLAIN = ["ForceContainer", "Omega"]
 
@@ -70,12 +105,19 @@ def parse_vtables(text):
 
 TYPE_ALIASES = [
     (r"\bconst class BodyContainer::ContainerT \*", "const vector<shared_ptr<Body>> *"),
-    (r"\bclass Body::id_t\b", "int"), (r"\bBody::id_t\b", "int"), (r"\bid_t\b", "int"),
-    (r"\byade::mask_t\b", "int"), (r"\bmask_t\b", "int"),
-    (r"\byade::Real\b", "double"), (r"\bReal\b", "double"),
-    (r"\byade::Vector3r\b", "Matrix<double, 3, 1, 0>"), (r"\bVector3r\b", "Matrix<double, 3, 1, 0>"),
-    (r"\byade::Quaternionr\b", "Quaternion<double, 0>"), (r"\bQuaternionr\b", "Quaternion<double, 0>"),
-    (r"\bSe3r\b", "Se3<double>"), (r"\bMapId2IntrT\b", "map<int, shared_ptr<Interaction>>"),
+    (r"\bclass Body::id_t\b", "int"),
+    (r"\bBody::id_t\b", "int"),
+    (r"\bid_t\b", "int"),
+    (r"\byade::mask_t\b", "int"),
+    (r"\bmask_t\b", "int"),
+    (r"\byade::Real\b", "double"),
+    (r"\bReal\b", "double"),
+    (r"\byade::Vector3r\b", "Matrix<double, 3, 1, 0>"),
+    (r"\bVector3r\b", "Matrix<double, 3, 1, 0>"),
+    (r"\byade::Quaternionr\b", "Quaternion<double, 0>"),
+    (r"\bQuaternionr\b", "Quaternion<double, 0>"),
+    (r"\bSe3r\b", "Se3<double>"),
+    (r"\bMapId2IntrT\b", "map<int, shared_ptr<Interaction>>"),
     (r"\bstruct TimingInfo\b", "TimingInfo"),
 ]
 
@@ -88,7 +130,9 @@ def norm(s):
     s = re.sub(r"(::)?\b(yade|std|boost|Eigen|__cxx11)::", "", s)
     s = re.sub(r"::\b", "::", s)
     s = re.sub(r"^::|(?<=[\s(<,&*])::", "", s)
-    s = s.replace("basic_string<char>", "string").replace("basic_string<char, char_traits<char>, allocator<char>>", "string")
+    s = s.replace("basic_string<char>", "string").replace(
+        "basic_string<char, char_traits<char>, allocator<char>>", "string"
+    )
     s = re.sub(r",\s*allocator<[^<>]*(<[^<>]*(<[^<>]*>)?[^<>]*>)?[^<>]*>", "", s)
     s = re.sub(r"\s+", " ", s).replace("> >", ">>").replace("> >", ">>").strip()
     return s
@@ -124,8 +168,10 @@ def compare(facts_records, mine_records, facts_vt, mine_vt):
                 continue
             opaque = "Opaque<" in mtype
             if not opaque and "unnamed" not in ftype and norm(ftype) != norm(mtype):
-                problems.append(f"{cls}: member '{fname}' at {fo}: hmsph type '{norm(mtype)}', "
-                                f"libyade type '{norm(ftype)}'")
+                problems.append(
+                    f"{cls}: member '{fname}' at {fo}: hmsph type '{norm(mtype)}', "
+                    f"libyade type '{norm(ftype)}'"
+                )
         if cls in facts_vt:
             if cls not in mine_vt:
                 problems.append(f"{cls}: no vtable in the dump of hmsph's declarations")
@@ -152,8 +198,19 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tu = Path(tmp) / "abi_dump.cpp"
         tu.write_text(src)
-        cmd = [clang, "-std=c++17", "-c", "-o", "/dev/null", "-Xclang", "-fdump-record-layouts",
-               "-Xclang", "-fdump-vtable-layouts", f"-I{pkg}", str(tu)] + extra
+        cmd = [
+            clang,
+            "-std=c++17",
+            "-c",
+            "-o",
+            "/dev/null",
+            "-Xclang",
+            "-fdump-record-layouts",
+            "-Xclang",
+            "-fdump-vtable-layouts",
+            f"-I{pkg}",
+            str(tu),
+        ] + extra
         res = subprocess.run(cmd, capture_output=True, text=True)
         if res.returncode != 0:
             print(res.stderr)

@@ -15,7 +15,7 @@ from hmsph import analysis as an
 from hmsph.framework import summary as run_summary
 from hmsph.samples import disc, werribee_bar
 
-L, B, H, DX = 0.25, 0.03, 0.016, 0.001     # 250 x 30 x 16 cells
+L, B, H, DX = 0.25, 0.03, 0.016, 0.001  # 250 x 30 x 16 cells
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +65,7 @@ def test_transverse_cracks_known_answers(bar, starts, width):
     assert r["crack_intensity_factor"] == pytest.approx(k * width * DX * B / (L * B))
     assert r["crack_area_m2"] == pytest.approx(k * width * DX * B)
     assert r["total_area_m2"] == pytest.approx(L * B)
-    assert r["total_crack_length_m"] == pytest.approx(k * B, abs=DX)   # stated: 1 pixel
+    assert r["total_crack_length_m"] == pytest.approx(k * B, abs=DX)  # stated: 1 pixel
     assert r["mean_crack_width_m"] == pytest.approx(width * DX, rel=DX / B + 1e-9)
     assert r["n_clods"] == k + 1
     assert r["n_segments"] == k
@@ -93,10 +93,20 @@ def test_odd_lattice_0p8mm():
 def test_uncracked(bar):
     maps, r = measure(bar, np.zeros(bar.n_particles, dtype=bool))
     assert not maps.top.any() and not maps.side.any()
-    for key in ("crack_intensity_factor", "crack_area_m2", "total_crack_length_m",
-                "mean_crack_width_m", "crack_depth_max_m", "crack_depth_mean_m",
-                "n_segments", "n_nodes", "n_junctions", "n_ends", "n_transverse_cracks",
-                "n_crack_pixels"):
+    for key in (
+        "crack_intensity_factor",
+        "crack_area_m2",
+        "total_crack_length_m",
+        "mean_crack_width_m",
+        "crack_depth_max_m",
+        "crack_depth_mean_m",
+        "n_segments",
+        "n_nodes",
+        "n_junctions",
+        "n_ends",
+        "n_transverse_cracks",
+        "n_crack_pixels",
+    ):
         assert r[key] == 0, key
     assert r["n_clods"] == 1
     assert r["mean_clod_area_m2"] == pytest.approx(L * B)
@@ -111,15 +121,15 @@ def test_cross(width):
     n = 61
     img = np.zeros((n, n), dtype=bool)
     c, h = n // 2, width // 2
-    img[c - h:c - h + width, :] = True
-    img[:, c - h:c - h + width] = True
+    img[c - h : c - h + width, :] = True
+    img[:, c - h : c - h + width] = True
     sk = an.skeletonize(img)
     g = an.skeleton_graph(sk, spacing=1.0, image=img, spur_length=2)
     assert g["n_junctions"] == 1
     assert g["junction_degrees"] == {"4": 1}
     assert g["n_segments"] == 4
     assert g["n_ends"] == g["n_boundary_ends"] == 4
-    assert g["n_nodes"] == 5                  # 1 junction + 4 end nodes
+    assert g["n_nodes"] == 5  # 1 junction + 4 end nodes
     assert g["length"] == pytest.approx(2 * n, abs=1.0)
     assert an.count_clods(img, np.ones_like(img))[0] == 4
 
@@ -129,7 +139,7 @@ def test_cross_on_particles():
     idx = cell_index(plate)
     m = ~plate.is_virtual & ((idx[:, 0] == 30) | (idx[:, 1] == 30))
     _, r = measure(plate, m)
-    assert r["bar_axis"] is None and r["n_transverse_cracks"] is None   # not a bar
+    assert r["bar_axis"] is None and r["n_transverse_cracks"] is None  # not a bar
     assert (r["n_junctions"], r["n_segments"], r["n_clods"]) == (1, 4, 4)
     assert r["junction_degrees"] == {"4": 1}
     assert r["total_crack_length_m"] == pytest.approx(0.12)
@@ -139,8 +149,8 @@ def test_cross_on_particles():
 @pytest.mark.parametrize("width", [1, 2, 3, 5])
 def test_t_junction(width):
     img = np.zeros((100, 30), dtype=bool)
-    img[30:30 + width, :] = True            # across the width
-    img[30:, 14:14 + width] = True          # stem to the far end
+    img[30 : 30 + width, :] = True  # across the width
+    img[30:, 14 : 14 + width] = True  # stem to the far end
     g = an.skeleton_graph(an.skeletonize(img), spacing=1.0, image=img, spur_length=2)
     assert (g["n_junctions"], g["n_segments"], g["n_ends"]) == (1, 3, 3)
     assert g["junction_degrees"] == {"3": 1}
@@ -151,7 +161,7 @@ def test_t_junction(width):
 @pytest.mark.parametrize("width", [1, 3, 5])
 def test_crack_with_two_tips(width):
     img = np.zeros((100, 30), dtype=bool)
-    img[40:40 + width, 5:25] = True         # 20 pixels long, tips inside
+    img[40 : 40 + width, 5:25] = True  # 20 pixels long, tips inside
     g = an.skeleton_graph(an.skeletonize(img), spacing=1.0, image=img, spur_length=2)
     assert (g["n_segments"], g["n_junctions"], g["n_ends"], g["n_boundary_ends"]) == (1, 0, 2, 0)
     assert g["length"] == pytest.approx(20, abs=1.0)
@@ -163,7 +173,7 @@ def test_inclined_crack(width):
     img = np.zeros((100, 30), dtype=bool)
     for j in range(30):
         i0 = int(round(35 + 0.7 * j))
-        img[i0:i0 + width, j] = True
+        img[i0 : i0 + width, j] = True
     g = an.skeleton_graph(an.skeletonize(img), spacing=1.0, image=img, spur_length=2)
     assert (g["n_segments"], g["n_junctions"], g["n_boundary_ends"]) == (1, 0, 2)
     assert g["length"] == pytest.approx(30 * math.hypot(1, 0.7), rel=0.05)
@@ -176,7 +186,7 @@ def test_ring(width):
     r = np.hypot(xx - 40, yy - 40)
     img = (r >= 20) & (r < 20 + width)
     g = an.skeleton_graph(an.skeletonize(img), spacing=1.0, image=img, spur_length=2)
-    assert (g["n_segments"], g["n_nodes"]) == (1, 0)       # a closed loop
+    assert (g["n_segments"], g["n_nodes"]) == (1, 0)  # a closed loop
     assert g["length"] == pytest.approx(2 * math.pi * (20 + width / 2), rel=0.08)
     assert an.count_clods(img, np.ones_like(img))[0] == 2
 
@@ -192,7 +202,7 @@ def test_diagonal_line_separates_4_connected_clods():
 
 def test_small_blob_keeps_a_skeleton_pixel():
     img = np.zeros((20, 20), dtype=bool)
-    img[5:7, 5:7] = True                    # Zhang-Suen alone erases a 2x2 square
+    img[5:7, 5:7] = True  # Zhang-Suen alone erases a 2x2 square
     sk = an.skeletonize(img)
     assert sk.sum() == 1
     g = an.skeleton_graph(sk, spacing=1.0, image=img)
@@ -203,8 +213,7 @@ def test_known_depths(bar):
     # Crack A at i = 50, 6 cells deep; crack B at i = 150-151 through the whole depth.
     idx = cell_index(bar)
     real = ~bar.is_virtual
-    m = real & (((idx[:, 0] == 50) & (idx[:, 2] >= bar.nz - 6))
-                | ((idx[:, 0] >= 150) & (idx[:, 0] <= 151)))
+    m = real & (((idx[:, 0] == 50) & (idx[:, 2] >= bar.nz - 6)) | ((idx[:, 0] >= 150) & (idx[:, 0] <= 151)))
     maps, r = measure(bar, m)
     assert r["crack_depth_max_m"] == pytest.approx(H)
     assert r["crack_depth_mean_m"] == pytest.approx((30 * 6 + 60 * 16) * DX / 90)
@@ -222,7 +231,7 @@ def test_known_depths(bar):
 
 def test_buried_crack_is_not_a_top_crack(bar):
     idx = cell_index(bar)
-    m = ~bar.is_virtual & (idx[:, 0] == 100) & (idx[:, 2] < 5)   # opens at the base
+    m = ~bar.is_virtual & (idx[:, 0] == 100) & (idx[:, 2] < 5)  # opens at the base
     maps, r = measure(bar, m)
     assert r["n_crack_pixels"] == 0 and r["n_clods"] == 1
     assert maps.side[100, :5].all() and not maps.side[100, 5:].any()
@@ -236,7 +245,7 @@ def test_buried_crack_is_not_a_top_crack(bar):
 
 def test_partial_width_crack_and_min_span(bar):
     idx = cell_index(bar)
-    m = ~bar.is_virtual & (idx[:, 0] == 80) & (idx[:, 1] < 15)   # half the width
+    m = ~bar.is_virtual & (idx[:, 0] == 80) & (idx[:, 1] < 15)  # half the width
     _, r = measure(bar, m)
     assert r["n_transverse_cracks"] == 0
     assert r["n_ends"] == 2 and r["n_boundary_ends"] == 1
@@ -251,7 +260,7 @@ def test_field_inputs(bar):
     damage = np.where(band, 1.0, 0.3)
     _, r_float = measure(bar, damage, threshold=0.9)
     counts = band.astype(int) * 2
-    _, r_int = measure(bar, counts)                # fracture count > 0
+    _, r_int = measure(bar, counts)  # fracture count > 0
     _, r_bool = measure(bar, band)
     for r in (r_float, r_int, r_bool):
         assert r["n_transverse_cracks"] == 1 and r["n_crack_pixels"] == 30
@@ -309,7 +318,7 @@ def test_disc_radial_cracks():
         crack |= (along > 0) & (perp < 0.0008)
     maps, r = measure(d, crack)
     assert maps.inside.sum() == d.n_real // d.nz
-    assert r["total_area_m2"] == pytest.approx(math.pi * 0.032 ** 2, rel=0.02)
+    assert r["total_area_m2"] == pytest.approx(math.pi * 0.032**2, rel=0.02)
     assert r["bar_axis"] is None
     assert (r["n_junctions"], r["n_segments"], r["n_clods"]) == (1, 3, 3)
     assert r["junction_degrees"] == {"3": 1}
@@ -319,7 +328,7 @@ def test_disc_radial_cracks():
 
 def test_gap_closing_bridges_broken_cracks(bar):
     idx = cell_index(bar)
-    m = transverse(bar, [100], 1) & (idx[:, 1] % 7 != 3)   # gaps every 7 pixels
+    m = transverse(bar, [100], 1) & (idx[:, 1] % 7 != 3)  # gaps every 7 pixels
     _, r = measure(bar, m)
     assert r["n_transverse_cracks"] == 0 and r["n_segments"] > 1
     _, r = measure(bar, m, measures={"close_gaps": 1})
@@ -327,8 +336,14 @@ def test_gap_closing_bridges_broken_cracks(bar):
 
 
 def test_summary_json_roundtrip(bar, tmp_path):
-    s = an.summarize(bar.positions, transverse(bar, [60, 180], 2), include=~bar.is_virtual,
-                     spacing=DX, footprint=bar.footprint, measures={"min_span": 0.9})
+    s = an.summarize(
+        bar.positions,
+        transverse(bar, [60, 180], 2),
+        include=~bar.is_virtual,
+        spacing=DX,
+        footprint=bar.footprint,
+        measures={"min_span": 0.9},
+    )
     path = an.save_summary(s, tmp_path / "out" / "summary.json")
     back = an.load_summary(path)
     assert back["n_transverse_cracks"] == 2
@@ -344,9 +359,11 @@ def test_summary_json_roundtrip(bar, tmp_path):
         if isinstance(v, list):
             return all(plain(x) for x in v)
         return v is None or type(v) in (bool, int, float, str)
+
     assert plain(run_summary.plain(s))
-    odd = an.save_summary({"a": np.float64("nan"), "b": np.int64(3), "c": np.arange(2)},
-                          tmp_path / "odd.json")
+    odd = an.save_summary(
+        {"a": np.float64("nan"), "b": np.int64(3), "c": np.arange(2)}, tmp_path / "odd.json"
+    )
     assert an.load_summary(odd) == {"a": None, "b": 3, "c": [0, 1]}
 
 
@@ -359,7 +376,7 @@ def test_bad_inputs(bar):
     with pytest.raises(ValueError, match="spacing"):
         an.crack_maps(pos, np.zeros(len(pos), bool), spacing=-1.0)
     with pytest.raises(ValueError, match="spacing"):
-        an.crack_maps(pos, np.zeros(len(pos), bool), spacing=1e-7)   # absurd grid
+        an.crack_maps(pos, np.zeros(len(pos), bool), spacing=1e-7)  # absurd grid
     with pytest.raises(ValueError, match="threshold"):
         an.cracked_mask(np.zeros(3), float("nan"))
     with pytest.raises(ValueError, match="no particles"):
@@ -371,18 +388,21 @@ def test_bad_inputs(bar):
         an.crack_measures(maps, bar_axis=2)
 
 
-@pytest.mark.parametrize("pattern, top_layers, cracked, depth_cells", [
-    # From the top down: C cracked, I intact, . empty (a gap in a packing).
-    ("CIC", 1, True, 1),
-    ("CCCI", 1, True, 3),
-    ("IC", 1, False, 0),
-    ("CIC", 2, True, 1),
-    ("ICI", 2, True, 2),
-    ("ICCI", 2, True, 3),
-    ("IIC", 2, False, 0),
-    ("C.CI", 1, True, 3),
-    ("CCCC", 1, True, 4),
-])
+@pytest.mark.parametrize(
+    "pattern, top_layers, cracked, depth_cells",
+    [
+        # From the top down: C cracked, I intact, . empty (a gap in a packing).
+        ("CIC", 1, True, 1),
+        ("CCCI", 1, True, 3),
+        ("IC", 1, False, 0),
+        ("CIC", 2, True, 1),
+        ("ICI", 2, True, 2),
+        ("ICCI", 2, True, 3),
+        ("IIC", 2, False, 0),
+        ("C.CI", 1, True, 3),
+        ("CCCC", 1, True, 4),
+    ],
+)
 def test_column_depth_rule(pattern, top_layers, cracked, depth_cells):
     dx = 0.001
     pts, flags = [], []

@@ -9,7 +9,7 @@ import pytest
 from hmsph import analysis as an
 
 DX = 0.002
-NX, NY = 125, 15          # the 250 x 30 mm bar at 2 mm, as the DEM and SPH runs map it
+NX, NY = 125, 15  # the 250 x 30 mm bar at 2 mm, as the DEM and SPH runs map it
 
 
 def maps_from_image(img, dx=DX, depth_layers=2):
@@ -31,9 +31,9 @@ def bar_with(columns, width=2, longitudinal=None, shape=(NX, NY)):
     longitudinal crack on rows ``longitudinal`` (a slice) from column 5 to NX - 5."""
     img = np.zeros(shape, dtype=bool)
     for c in columns:
-        img[c:c + width, :] = True
+        img[c : c + width, :] = True
     if longitudinal is not None:
-        img[5:shape[0] - 5, longitudinal] = True
+        img[5 : shape[0] - 5, longitudinal] = True
     return img
 
 
@@ -45,7 +45,7 @@ def centres(columns, width):
 @pytest.mark.parametrize("width", [1, 2, 3])
 def test_cracks_joined_by_a_longitudinal_crack_count_k(k, width):
     columns = list(np.linspace(10, 110, k).round().astype(int)) if k > 1 else [60]
-    img = bar_with(columns, width, longitudinal=slice(7, 9))   # 2 rows: a DEM crack
+    img = bar_with(columns, width, longitudinal=slice(7, 9))  # 2 rows: a DEM crack
     r = count(img)
     assert r["n_transverse_cracks"] == k
     assert np.allclose(r["transverse_crack_positions_m"], centres(columns, width), atol=0.3 * DX)
@@ -53,7 +53,9 @@ def test_cracks_joined_by_a_longitudinal_crack_count_k(k, width):
         assert c["span"] == 1.0
         assert c["band"][1] - c["band"][0] == pytest.approx((width - 1) * DX)
     if k >= 2:
-        assert r["transverse_spacing_mean_m"] == pytest.approx(np.mean(np.diff(centres(columns, width))), abs=0.3 * DX)
+        assert r["transverse_spacing_mean_m"] == pytest.approx(
+            np.mean(np.diff(centres(columns, width))), abs=0.3 * DX
+        )
     # The rule before counts connected components: the joined cracks count once.
     old = count(img, transverse_rule="components")
     assert old["n_transverse_cracks"] == 1
@@ -77,19 +79,24 @@ def test_two_longitudinal_cracks_and_a_wide_one():
     img = bar_with([20, 50, 90], 2, longitudinal=slice(4, 6))
     img[5:120, 10:12] = True
     assert count(img)["n_transverse_cracks"] == 3
-    img = bar_with([20, 50, 90], 2, longitudinal=slice(5, 10))    # 5 rows of 15
+    img = bar_with([20, 50, 90], 2, longitudinal=slice(5, 10))  # 5 rows of 15
     assert count(img)["n_transverse_cracks"] == 3
 
 
 def test_half_width_cracks_need_a_lower_min_span():
     # Cracks from one side to a longitudinal crack in the middle, alternating sides.
     img = bar_with([30, 70], 2, longitudinal=slice(7, 9))
-    img[50:52, :8] = True       # from y = 0 to the longitudinal crack
-    img[90:92, 8:] = True       # from the other side
+    img[50:52, :8] = True  # from y = 0 to the longitudinal crack
+    img[90:92, 8:] = True  # from the other side
     assert count(img)["n_transverse_cracks"] == 2
     r = count(img, min_span=0.5)
     assert r["n_transverse_cracks"] == 4
-    assert [round(c["span"], 3) for c in r["transverse_cracks"]] == [1.0, round(9 / 15, 3), 1.0, round(8 / 15, 3)]
+    assert [round(c["span"], 3) for c in r["transverse_cracks"]] == [
+        1.0,
+        round(9 / 15, 3),
+        1.0,
+        round(8 / 15, 3),
+    ]
 
 
 @pytest.mark.parametrize("shift, n", [(0, 1), (1, 1), (2, 1), (3, 1), (5, 1), (6, 0), (20, 0)])
@@ -99,7 +106,7 @@ def test_halves_offset_at_the_longitudinal_crack_are_one_crack(shift, n):
     # max_offset = 3 columns; then two half cracks, which do not span 0.8 of the width.
     img = bar_with([30, 100], 2, longitudinal=slice(7, 9))
     img[60:62, :7] = True
-    img[60 + shift:62 + shift, 9:] = True
+    img[60 + shift : 62 + shift, 9:] = True
     r = count(img)
     assert r["n_transverse_cracks"] == 2 + n
     assert all(c["span"] == 1.0 for c in r["transverse_cracks"])
@@ -112,8 +119,8 @@ def test_halves_offset_at_the_longitudinal_crack_are_one_crack(shift, n):
 def test_kinked_crack_is_one_crack(shift):
     img = np.zeros((NX, NY), dtype=bool)
     img[60:62, :8] = True
-    img[60 + shift:62 + shift, 8:] = True
-    img[60:62 + shift, 7] = True      # the kink row
+    img[60 + shift : 62 + shift, 8:] = True
+    img[60 : 62 + shift, 7] = True  # the kink row
     r = count(img)
     assert r["n_transverse_cracks"] == 1
 
@@ -124,8 +131,8 @@ def test_inclined_crack_counts(slope, width):
     img = np.zeros((NX, 30), dtype=bool)
     for j in range(30):
         i0 = int(round(40 + slope * j))
-        img[i0:i0 + width, j] = True
-    img[5:120, 14:16] = True          # and a longitudinal crack through it
+        img[i0 : i0 + width, j] = True
+    img[5:120, 14:16] = True  # and a longitudinal crack through it
     assert count(img)["n_transverse_cracks"] == 1
 
 
@@ -133,7 +140,7 @@ def test_close_cracks_stay_apart():
     # Two-pixel cracks with one intact column between them, joined by a longitudinal crack.
     img = bar_with([60, 63], 2, longitudinal=slice(7, 9))
     assert count(img)["n_transverse_cracks"] == 2
-    img = bar_with([60, 62], 2, longitudinal=slice(7, 9))   # touching: one 4-pixel crack
+    img = bar_with([60, 62], 2, longitudinal=slice(7, 9))  # touching: one 4-pixel crack
     assert count(img)["n_transverse_cracks"] == 1
 
 
@@ -141,7 +148,7 @@ def test_noise_neither_adds_nor_merges():
     rng = np.random.default_rng(3)
     columns = [12, 20, 28, 37, 45, 52, 61, 69, 77, 86, 94, 103, 111]
     img = bar_with(columns, 2, longitudinal=slice(7, 9))
-    noise = rng.random(img.shape) < 0.08          # isolated broken bonds everywhere
+    noise = rng.random(img.shape) < 0.08  # isolated broken bonds everywhere
     r = count(img | noise)
     assert r["n_transverse_cracks"] == len(columns)
     assert np.allclose(r["transverse_crack_positions_m"], centres(columns, 2), atol=0.6 * DX)
@@ -150,9 +157,9 @@ def test_noise_neither_adds_nor_merges():
 def test_a_row_of_isolated_pixels_is_not_a_crack():
     img = np.zeros((NX, 30), dtype=bool)
     img[60, :] = True
-    img[60, 3::7] = False                    # gaps every 7 rows: no path across
+    img[60, 3::7] = False  # gaps every 7 rows: no path across
     assert count(img)["n_transverse_cracks"] == 0
-    img[5:120, 14:16] = True                 # a longitudinal crack does not bridge the gaps
+    img[5:120, 14:16] = True  # a longitudinal crack does not bridge the gaps
     assert count(img)["n_transverse_cracks"] == 0
     assert count(img, close_gaps=1)["n_transverse_cracks"] == 1
 
@@ -178,7 +185,7 @@ def test_cracks_joined_by_a_blob_are_apart_while_a_column_between_is_not_cracked
     # columns between (62-63) over ``bridge_rows`` rows: two cracks while those
     # columns are cracked over less than min_span (0.8 x 15 = 12 rows).
     img = bar_with([30, 60, 64, 100], 2, longitudinal=slice(7, 9))
-    img[62:64, 2:2 + bridge_rows] = True
+    img[62:64, 2 : 2 + bridge_rows] = True
     r = count(img)
     assert r["n_transverse_cracks"] == 2 + n
     if n == 2:

@@ -8,7 +8,7 @@ from hmsph.framework import callbacks, memory, progress
 
 
 def run_command(cmd):
-    exec(cmd, {})          # what a PyRunner does with its command string
+    exec(cmd, {})  # what a PyRunner does with its command string
 
 
 def test_command_calls_the_registered_callback():
@@ -23,7 +23,7 @@ def test_command_calls_the_registered_callback():
     run_command(cmd)
     assert calls == [1, 1, 2]
     callbacks.unregister("testRunner")
-    run_command(cmd)                    # nothing registered: nothing happens
+    run_command(cmd)  # nothing registered: nothing happens
     assert calls == [1, 1, 2]
     assert callbacks.active("testRunner") is None
 
@@ -37,8 +37,9 @@ def test_registered_block_removes_its_callback_even_on_error():
     run_command(cmd)
     assert calls == ["a"]
     # two names do not see each other
-    with callbacks.registered("one", lambda: calls.append(1)) as c1, \
-            callbacks.registered("two", lambda: calls.append(2)) as c2:
+    with callbacks.registered("one", lambda: calls.append(1)) as c1, callbacks.registered(
+        "two", lambda: calls.append(2)
+    ) as c2:
         run_command(c2)
         run_command(c1)
     assert calls == ["a", 2, 1]
@@ -54,12 +55,12 @@ def test_register_refuses_what_cannot_be_called():
 def test_eta_and_clock():
     assert progress.eta_s(10.0, 0.25) == pytest.approx(30.0)
     assert progress.eta_s(10.0, 1.0) == 0.0
-    assert progress.eta_s(10.0, 1.2) == 0.0               # past the end: nothing left
-    assert progress.eta_s(10.0, 0.0) != progress.eta_s(10.0, 0.0)   # NaN before any progress
+    assert progress.eta_s(10.0, 1.2) == 0.0  # past the end: nothing left
+    assert progress.eta_s(10.0, 0.0) != progress.eta_s(10.0, 0.0)  # NaN before any progress
     clock = progress.Clock(0.05)
     assert not clock.due()
     time.sleep(0.06)
-    assert clock.due() and not clock.due()                # once per period
+    assert clock.due() and not clock.due()  # once per period
     assert clock.wall_s() >= 0.06
 
 
@@ -70,5 +71,5 @@ def test_say_flushes(capsys):
 
 def test_peak_memory():
     kb = memory.peak_rss_kb()
-    assert kb > 10_000                                    # a Python with numpy: > 10 MB
+    assert kb > 10_000  # a Python with numpy: > 10 MB
     assert memory.peak_memory_mb() == pytest.approx(kb / 1024, rel=0.01)

@@ -19,7 +19,7 @@ def fake_build_tree(tmp_path):
     prefix = tmp_path / "build" / "yade-prefix"
     prefix.mkdir(parents=True)
     wrapper = tmp_path / "build" / "yade-hmsph"
-    wrapper.write_text("#!/bin/sh\nexec yade \"$@\"\n")
+    wrapper.write_text('#!/bin/sh\nexec yade "$@"\n')
     wrapper.chmod(0o755)
     return prefix, wrapper
 
@@ -55,9 +55,22 @@ def test_source_tree_build_then_debian_yade(no_yade_env, monkeypatch, tmp_path):
 
 
 def test_script_command():
-    assert child.script_command(["yade-hmsph"], Path("/s/werribee.py"), ["--out", Path("o")], threads=2) == \
-        ["yade-hmsph", "-j2", "-n", "-x", "/s/werribee.py", "--out", "o"]
-    assert child.script_command("python3 /usr/bin/yade", "disc.py") == ["python3", "/usr/bin/yade", "-n", "-x", "disc.py"]
+    assert child.script_command(["yade-hmsph"], Path("/s/werribee.py"), ["--out", Path("o")], threads=2) == [
+        "yade-hmsph",
+        "-j2",
+        "-n",
+        "-x",
+        "/s/werribee.py",
+        "--out",
+        "o",
+    ]
+    assert child.script_command("python3 /usr/bin/yade", "disc.py") == [
+        "python3",
+        "/usr/bin/yade",
+        "-n",
+        "-x",
+        "disc.py",
+    ]
 
 
 def test_child_env_drops_the_batch_and_restart_markers(monkeypatch):
@@ -66,14 +79,14 @@ def test_child_env_drops_the_batch_and_restart_markers(monkeypatch):
     env = child.child_env({"OMP_NUM_THREADS": "3"})
     assert "YADE_BATCH" not in env and threads.RESTART_ENV not in env
     assert env["PYTHONUNBUFFERED"] == "1" and env["OMP_NUM_THREADS"] == "3"
-    assert os.environ["YADE_BATCH"] == "t"          # this process keeps its own
+    assert os.environ["YADE_BATCH"] == "t"  # this process keeps its own
 
 
 def test_run_passes_lines_and_measures(tmp_path):
     lines = []
     log = tmp_path / "run.log"
     r = child.run(["sh", "-c", "echo one; echo two >&2; exit 3"], on_line=lines.append, log=log)
-    assert lines == ["one", "two"]                  # stderr merged, in order
+    assert lines == ["one", "two"]  # stderr merged, in order
     assert log.read_text() == "one\ntwo\n"
     assert r.returncode == 3 and r.reason == "exit status 3" and not r.timed_out
     assert r.tail == ["one", "two"]

@@ -18,11 +18,13 @@ class Tags(dict):
 @pytest.fixture
 def job(monkeypatch):
     """A yade-batch job whose table line has these tags."""
+
     def make(**tags):
         yade = types.ModuleType("yade")
         yade.O = types.SimpleNamespace(tags=Tags(tags))
         monkeypatch.setitem(sys.modules, "yade", yade)
         monkeypatch.setenv("YADE_BATCH", "bars.table")
+
     return make
 
 
@@ -48,7 +50,7 @@ def test_a_batch_line_gets_its_own_folder(job):
 def test_description_is_made_safe_for_a_folder(job):
     job(description="thickness=8/spacing 2")
     assert batch.description() == "thickness=8_spacing_2"
-    job()                                   # no description: the plain default folder
+    job()  # no description: the plain default folder
     assert outputs.batch_folder("out/x") == "out/x"
 
 
@@ -62,8 +64,10 @@ def test_table_defaults_in_si(job, monkeypatch):
     yade = sys.modules["yade"]
     read = []
     yade.params = types.SimpleNamespace()
-    yade.utils = types.SimpleNamespace(readParamsFromTable=lambda **kw: read.append(kw) or setattr(
-        yade.params, "table", types.SimpleNamespace(**dict(kw, thickness=12.0, gwc=70.0))))
+    yade.utils = types.SimpleNamespace(
+        readParamsFromTable=lambda **kw: read.append(kw)
+        or setattr(yade.params, "table", types.SimpleNamespace(**dict(kw, thickness=12.0, gwc=70.0)))
+    )
     got = batch.table_defaults({"thickness": 0.008, "gwc": 80.0, "out": None}, ("thickness",))
     # the table is read once, with the defaults in mm (None left out), any column allowed
     assert read == [{"noTableOk": True, "unknownOk": True, "thickness": 8.0, "gwc": 80.0}]

@@ -8,9 +8,19 @@ from hmsph.framework import summary
 
 
 def shared(**over):
-    kw = dict(model="SPH", sample={"kind": "bar"}, particles=np.int64(300), fixed_particles=150,
-              interactions=4000, time_steps=np.int32(120), dt_s=np.float64(2.5e-4), simulated_time_s=0.03,
-              wall_time_s=1.5, first_crack_shrinkage=np.float64(-0.004), final_shrinkage=-0.05)
+    kw = dict(
+        model="SPH",
+        sample={"kind": "bar"},
+        particles=np.int64(300),
+        fixed_particles=150,
+        interactions=4000,
+        time_steps=np.int32(120),
+        dt_s=np.float64(2.5e-4),
+        simulated_time_s=0.03,
+        wall_time_s=1.5,
+        first_crack_shrinkage=np.float64(-0.004),
+        final_shrinkage=-0.05,
+    )
     kw.update(over)
     return summary.shared(**kw)
 
@@ -19,9 +29,24 @@ def test_shared_keys_in_order_and_plain():
     s = shared()
     keys = list(summary.SCHEMA)
     # everything up to final_shrinkage; the model adds its count and measures after
-    assert list(s) == keys[:keys.index("final_shrinkage") + 1] == [
-        "model", "sample", "particles", "fixed_particles", "interactions", "time_steps", "dt_s",
-        "simulated_time_s", "wall_time_s", "peak_memory_mb", "first_crack_shrinkage", "final_shrinkage"]
+    assert (
+        list(s)
+        == keys[: keys.index("final_shrinkage") + 1]
+        == [
+            "model",
+            "sample",
+            "particles",
+            "fixed_particles",
+            "interactions",
+            "time_steps",
+            "dt_s",
+            "simulated_time_s",
+            "wall_time_s",
+            "peak_memory_mb",
+            "first_crack_shrinkage",
+            "final_shrinkage",
+        ]
+    )
     assert type(s["particles"]) is int and type(s["time_steps"]) is int
     assert type(s["dt_s"]) is float and s["first_crack_shrinkage"] == -0.004
     assert s["peak_memory_mb"] > 10
@@ -44,8 +69,15 @@ def test_check_names_what_is_wrong():
 
 
 def test_save_and_load(tmp_path):
-    s = dict(shared(), measures={"cif": np.float32(0.25), "positions": np.array([0.01, 0.02]),
-                                 "spacing": float("nan"), "bar": np.bool_(True)})
+    s = dict(
+        shared(),
+        measures={
+            "cif": np.float32(0.25),
+            "positions": np.array([0.01, 0.02]),
+            "spacing": float("nan"),
+            "bar": np.bool_(True),
+        },
+    )
     path = summary.save(s, tmp_path / "deep" / "summary.json")
     assert path == tmp_path / "deep" / "summary.json"
     text = path.read_text()

@@ -12,8 +12,14 @@ import numpy as np
 import pytest
 
 from hmsph import materials as mat
-from hmsph.materials import (disc_material, disc_shrinkage, gwc_from_shrinkage,
-                             slurry_density, werribee_clay, werribee_clay_at_shrinkage)
+from hmsph.materials import (
+    disc_material,
+    disc_shrinkage,
+    gwc_from_shrinkage,
+    slurry_density,
+    werribee_clay,
+    werribee_clay_at_shrinkage,
+)
 from hmsph.samples import disc, werribee_bar
 
 
@@ -33,13 +39,13 @@ def test_werribee_laws_exact():
 
 def test_werribee_at_80_matches_method_md():
     m = werribee_clay(80.0)
-    assert abs(m.young - 0.33e6) <= 0.005e6            # "about 0.33 MPa"   (0.334)
-    assert abs(m.G_I - 0.024) <= 0.0005                # "about 0.024 N/m"  (0.0241)
+    assert abs(m.young - 0.33e6) <= 0.005e6  # "about 0.33 MPa"   (0.334)
+    assert abs(m.G_I - 0.024) <= 0.0005  # "about 0.024 N/m"  (0.0241)
     assert abs(m.tensile_strength - 0.74e3) <= 0.005e3  # "about 0.74 kPa"  (0.742)
-    assert abs(m.characteristic_length - 0.015) <= 0.0005   # "about 15 mm" (14.6)
-    assert abs(m.density - 1540.0) <= 5.0              # "about 1540"       (1538.0)
+    assert abs(m.characteristic_length - 0.015) <= 0.0005  # "about 15 mm" (14.6)
+    assert abs(m.density - 1540.0) <= 5.0  # "about 1540"       (1538.0)
     assert m.density == pytest.approx(1000 * 1.8 / (0.8 + 1 / 2.7), rel=1e-12)
-    assert abs(m.p_wave_speed - 17.0) <= 0.5           # "about 17 m/s"     (17.1)
+    assert abs(m.p_wave_speed - 17.0) <= 0.5  # "about 17 m/s"     (17.1)
     assert abs(m.first_crack_strain - 0.0016) <= 0.00005  # "0.16 %"        (0.155 %)
 
 
@@ -52,9 +58,11 @@ def test_derived_quantities_formulas():
     assert m.p_wave_speed == pytest.approx(math.sqrt((K + 4 * G / 3) / rho), rel=1e-12)
     assert mat.p_wave_speed(E, nu, rho) == pytest.approx(m.p_wave_speed)
     assert mat.characteristic_length(E, m.G_I, m.tensile_strength) == pytest.approx(
-        E * m.G_I / m.tensile_strength ** 2)
+        E * m.G_I / m.tensile_strength**2
+    )
     assert mat.first_crack_strain(m.tensile_strength, E, nu) == pytest.approx(
-        m.tensile_strength * (1 - nu) / E)
+        m.tensile_strength * (1 - nu) / E
+    )
     # The method's time step scale: dt ~ 4e-5 s at 2 mm spacing (h = 1.3 dx, CFL 0.25).
     dt = 0.25 * 1.3 * 0.002 / m.p_wave_speed
     assert 3e-5 < dt < 5e-5
@@ -69,8 +77,18 @@ def test_drier_is_stiffer_and_stronger():
 
 def test_as_dict_plain_and_complete():
     d = werribee_clay(80).as_dict()
-    assert set(d) == {"name", "young", "poisson", "tensile_strength", "cohesion",
-                      "friction_angle_deg", "G_I", "G_II", "density", "gwc"}
+    assert set(d) == {
+        "name",
+        "young",
+        "poisson",
+        "tensile_strength",
+        "cohesion",
+        "friction_angle_deg",
+        "G_I",
+        "G_II",
+        "density",
+        "gwc",
+    }
     json.dumps(d)
     assert d["friction_angle_deg"] == 30.0
 
@@ -104,7 +122,7 @@ def test_drying_path_saturated():
     assert m.gwc == pytest.approx(77.659, abs=1e-3)
     assert m.young > werribee_clay(80).young
     with pytest.raises(ValueError, match="gwc"):
-        werribee_clay_at_shrinkage(-0.9)       # would dry below 5 %
+        werribee_clay_at_shrinkage(-0.9)  # would dry below 5 %
 
 
 def test_slurry_density():
@@ -144,9 +162,16 @@ def test_disc_shrinkage_profile():
     assert np.allclose(lin, [-0.01, -0.015, -0.02])
 
 
-@pytest.mark.parametrize("field, value", [("young", -1.0), ("poisson", 0.5),
-                                          ("density", float("nan")), ("G_I", 0.0),
-                                          ("friction_angle_deg", 90.0)])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("young", -1.0),
+        ("poisson", 0.5),
+        ("density", float("nan")),
+        ("G_I", 0.0),
+        ("friction_angle_deg", 90.0),
+    ],
+)
 def test_material_validation(field, value):
     kwargs = werribee_clay(80).as_dict()
     kwargs[field] = value

@@ -29,13 +29,12 @@ def check_png(path, width, height):
     img = imread(path)
     assert img.shape[:2] == (height, width)
     rgb = img[..., :3]
-    assert rgb.std() > 0.05                       # not blank
-    assert (rgb.min(axis=-1) < 0.1).any()         # the black crack pixels are drawn
+    assert rgb.std() > 0.05  # not blank
+    assert (rgb.min(axis=-1) < 0.1).any()  # the black crack pixels are drawn
 
 
 def test_crack_maps_png(bar_maps, tmp_path):
-    path = plots.save_crack_maps(bar_maps, tmp_path / "figs" / "bar.png", title="bar",
-                                 figsize=(8, 4), dpi=50)
+    path = plots.save_crack_maps(bar_maps, tmp_path / "figs" / "bar.png", title="bar", figsize=(8, 4), dpi=50)
     check_png(path, 400, 200)
 
 
@@ -46,12 +45,18 @@ def test_disc_png_side_by_side(disc_maps, tmp_path):
 
 @pytest.mark.parametrize("layout", ["auto", "rows", "columns"])
 def test_comparison_png(bar_maps, disc_maps, tmp_path, layout):
-    path = plots.save_comparison(bar_maps, bar_maps, tmp_path / f"cmp_{layout}.png",
-                                 labels=("DEM", "SPH"), figsize=(10, 6), dpi=40,
-                                 layout=layout, title="DEM vs SPH")
+    path = plots.save_comparison(
+        bar_maps,
+        bar_maps,
+        tmp_path / f"cmp_{layout}.png",
+        labels=("DEM", "SPH"),
+        figsize=(10, 6),
+        dpi=40,
+        layout=layout,
+        title="DEM vs SPH",
+    )
     check_png(path, 400, 240)
-    path = plots.save_comparison(disc_maps, disc_maps, tmp_path / "cmp_disc.png",
-                                 figsize=(5, 5), dpi=40)
+    path = plots.save_comparison(disc_maps, disc_maps, tmp_path / "cmp_disc.png", figsize=(5, 5), dpi=40)
     check_png(path, 200, 200)
 
 
@@ -62,6 +67,7 @@ def test_bad_layout(bar_maps, tmp_path):
 
 def test_draw_on_existing_axes(bar_maps):
     from matplotlib.figure import Figure
+
     fig = Figure()
     ax1, ax2 = fig.subplots(2, 1)
     plots.draw_top(ax1, bar_maps)

@@ -13,8 +13,12 @@ from hmsph import samples
 
 def test_import_does_not_load_yade():
     code = "import sys, hmsph.runs; print('yade' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env={"PYTHONPATH": str(runs.__file__).rsplit("/hmsph/", 1)[0]})
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": str(runs.__file__).rsplit("/hmsph/", 1)[0]},
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
 
@@ -41,19 +45,22 @@ def test_default_disc_setup():
     assert s.base_material.young == 4e6
 
 
-@pytest.mark.parametrize("kind, opts, name", [
-    ("bar", {"spacing": 0.009}, "spacing"),
-    ("bar", {"width": -0.03}, "width"),
-    ("bar", {"gwc": 120}, "gwc"),
-    ("bar", {"hold": -1.0}, "hold"),
-    ("bar", {"courant": 1.5}, "courant"),
-    ("bar", {"crack_threshold": 1.0}, "crack_threshold"),
-    ("bar", {"vtk_every": -1}, "vtk_every"),
-    ("bar", {"nonsense": 1}, "nonsense"),
-    ("disc", {"bottom_shrinkage": 0.0}, "bottom_shrinkage"),
-    ("disc", {"thickness": float("inf")}, "thickness"),
-    ("cube", {}, "kind"),
-])
+@pytest.mark.parametrize(
+    "kind, opts, name",
+    [
+        ("bar", {"spacing": 0.009}, "spacing"),
+        ("bar", {"width": -0.03}, "width"),
+        ("bar", {"gwc": 120}, "gwc"),
+        ("bar", {"hold": -1.0}, "hold"),
+        ("bar", {"courant": 1.5}, "courant"),
+        ("bar", {"crack_threshold": 1.0}, "crack_threshold"),
+        ("bar", {"vtk_every": -1}, "vtk_every"),
+        ("bar", {"nonsense": 1}, "nonsense"),
+        ("disc", {"bottom_shrinkage": 0.0}, "bottom_shrinkage"),
+        ("disc", {"thickness": float("inf")}, "thickness"),
+        ("cube", {}, "kind"),
+    ],
+)
 def test_bad_options(kind, opts, name):
     with pytest.raises(ValueError, match=name):
         runs.prepare(kind, opts)
@@ -69,8 +76,7 @@ def test_command_line_mm_to_si():
 
 
 def test_cracked_rule():
-    f = {"maxDamage": np.array([0.0, 0.1, 0.3, 1.0, 0.05]),
-         "fullFractures": np.array([0, 0, 0, 1, 2])}
+    f = {"maxDamage": np.array([0.0, 0.1, 0.3, 1.0, 0.05]), "fullFractures": np.array([0, 0, 0, 1, 2])}
     assert runs.cracked(f, 0.2).tolist() == [False, False, True, True, True]
     assert runs.cracked(f, 0.0).tolist() == [False, True, True, True, True]
 
@@ -83,11 +89,16 @@ def test_reanalyse_from_files(tmp_path):
     i = np.round((ref[:, 0] - 0.001) / 0.002).astype(int)
     maxd = np.where(np.isin(i, [5]), 1.0, np.where(i == 2, 0.3, 0.0))
     full = (i == 5).astype(int)
-    np.savez(tmp_path / "fields.npz", refPos=ref, maxDamage=maxd, fullFractures=full,
-             opening=np.zeros(len(ref)))
-    summ = {"sample": dict(bar.summary(), footprint_m=list(bar.footprint)),
-            "final_shrinkage": -0.05, "parameters": {"crack_threshold": 0.2},
-            "sph": {}, "measures": {}}
+    np.savez(
+        tmp_path / "fields.npz", refPos=ref, maxDamage=maxd, fullFractures=full, opening=np.zeros(len(ref))
+    )
+    summ = {
+        "sample": dict(bar.summary(), footprint_m=list(bar.footprint)),
+        "final_shrinkage": -0.05,
+        "parameters": {"crack_threshold": 0.2},
+        "sph": {},
+        "measures": {},
+    }
     (tmp_path / "summary.json").write_text(json.dumps(summ))
     s = runs.reanalyse(tmp_path, 0.2)
     assert s["measures"]["n_transverse_cracks"] == 2

@@ -45,17 +45,17 @@ def test_thin_bars_at_0p8mm(thickness, n_real):
 
 def test_grid_count_rounding_rule():
     # Nearest integer; an exact tie goes to the odd neighbour.
-    assert grid_count(0.25, 0.0008) == 313   # 312.5
-    assert grid_count(0.03, 0.0008) == 37    # 37.5
-    assert grid_count(0.0025, 0.001) == 3    # 2.5
-    assert grid_count(0.0035, 0.001) == 3    # 3.5
-    assert grid_count(0.016, 0.0009) == 18   # 17.8
-    assert grid_count(0.016, 0.0014) == 11   # 11.4
+    assert grid_count(0.25, 0.0008) == 313  # 312.5
+    assert grid_count(0.03, 0.0008) == 37  # 37.5
+    assert grid_count(0.0025, 0.001) == 3  # 2.5
+    assert grid_count(0.0035, 0.001) == 3  # 3.5
+    assert grid_count(0.016, 0.0009) == 18  # 17.8
+    assert grid_count(0.016, 0.0014) == 11  # 11.4
     # Exact despite floating point: 0.3/0.1 = 2.9999999999999996, 0.008/0.0008 == 10.
     assert grid_count(0.3, 0.1) == 3
     assert grid_count(0.008, 0.0008) == 10
     assert grid_count(0.016, 0.0008) == 20
-    assert grid_count(0.0004, 0.001) == 1    # never zero
+    assert grid_count(0.0004, 0.001) == 1  # never zero
     assert boundary_count(0.25, 0.0008) == 318
     assert boundary_count(0.25, 0.001) == 256
     assert boundary_count(0.03, 0.0009) == 39
@@ -87,6 +87,7 @@ def test_bar_geometry(spacing):
 
     def key(p):
         return np.round(p / dx * 4).astype(np.int64)  # centres on dx/4 multiples
+
     assert set(map(tuple, key(mirrored))) == set(map(tuple, key(real)))
     # Virtual layers under the base.
     assert np.allclose(np.unique(np.round(virt[:, 2] / dx, 6)), [-2.5, -1.5, -0.5])
@@ -115,7 +116,7 @@ def test_layers_and_heights():
     rel = bar.relative_height()
     assert rel[real].min() == 0.0 and rel[real].max() == 1.0
     assert np.isnan(rel[~real]).all()
-    assert bar.is_virtual[:bar.n_real].sum() == 0  # real particles come first
+    assert bar.is_virtual[: bar.n_real].sum() == 0  # real particles come first
     s = bar.summary()
     assert s["n_real"] == 120_000 and s["grid"] == [250, 30, 16]
 
@@ -142,16 +143,19 @@ def test_disc(thickness):
     assert np.allclose(np.unique(np.round(xr, 6)), np.unique(np.round(xv, 6)))
 
 
-@pytest.mark.parametrize("kwargs, name", [
-    (dict(spacing=0.02), "spacing"),                 # larger than the thickness
-    (dict(thickness=0.0), "thickness"),
-    (dict(length=-0.25), "length"),
-    (dict(width=float("nan")), "width"),
-    (dict(spacing=float("inf")), "spacing"),
-    (dict(spacing=0.0), "spacing"),
-    (dict(length="250"), "length"),
-    (dict(thickness=True), "thickness"),
-])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(spacing=0.02), "spacing"),  # larger than the thickness
+        (dict(thickness=0.0), "thickness"),
+        (dict(length=-0.25), "length"),
+        (dict(width=float("nan")), "width"),
+        (dict(spacing=float("inf")), "spacing"),
+        (dict(spacing=0.0), "spacing"),
+        (dict(length="250"), "length"),
+        (dict(thickness=True), "thickness"),
+    ],
+)
 def test_bar_bad_input(kwargs, name):
     with pytest.raises(ValueError, match=name) as err:
         werribee_bar(**kwargs)
@@ -171,7 +175,7 @@ def test_spacing_larger_than_thickness_message():
 def test_absurd_counts_refused_before_building():
     t0 = time.perf_counter()
     with pytest.raises(ValueError, match="max_particles"):
-        werribee_bar(spacing=1e-6)          # ~1e14 particles: refused, not allocated
+        werribee_bar(spacing=1e-6)  # ~1e14 particles: refused, not allocated
     with pytest.raises(ValueError, match="metres"):
         werribee_bar(length=250, width=30, thickness=16, spacing=0.0008)  # mm by mistake
     with pytest.raises(ValueError, match="max_particles"):
@@ -184,9 +188,11 @@ def test_absurd_counts_refused_before_building():
 
 
 def test_package_imports_without_yade():
-    code = ("import sys; sys.path.insert(0, %r); import hmsph, hmsph.samples, "
-            "hmsph.materials, hmsph.analysis; "
-            "assert 'yade' not in sys.modules; print('ok')" % str(PY))
+    code = (
+        "import sys; sys.path.insert(0, %r); import hmsph, hmsph.samples, "
+        "hmsph.materials, hmsph.analysis; "
+        "assert 'yade' not in sys.modules; print('ok')" % str(PY)
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"

@@ -15,14 +15,27 @@ spec.loader.exec_module(study)
 
 def fake_summary(kind, h, n):
     area = 0.25 * 0.03 if kind == "bar" else 3.2e-3
-    return {"particles": 100, "fixed_particles": 50, "time_steps": 10, "wall_time_s": 1.0,
-            "peak_memory_mb": 1.0, "parameters": {"threads": 2}, "first_crack_shrinkage": -0.003,
-            "full_fractures": 5,
-            "measures": {"n_transverse_cracks": n if kind == "bar" else None,
-                         "transverse_spacing_mean_m": 0.25 / (n + 1) if kind == "bar" else None,
-                         "n_segments": n, "n_junctions": 0, "n_clods": n + 1,
-                         "crack_intensity_factor": 0.1, "total_crack_length_m": 0.03 * n,
-                         "total_area_m2": area, "crack_depth_mean_m": h * 1e-3}}
+    return {
+        "particles": 100,
+        "fixed_particles": 50,
+        "time_steps": 10,
+        "wall_time_s": 1.0,
+        "peak_memory_mb": 1.0,
+        "parameters": {"threads": 2},
+        "first_crack_shrinkage": -0.003,
+        "full_fractures": 5,
+        "measures": {
+            "n_transverse_cracks": n if kind == "bar" else None,
+            "transverse_spacing_mean_m": 0.25 / (n + 1) if kind == "bar" else None,
+            "n_segments": n,
+            "n_junctions": 0,
+            "n_clods": n + 1,
+            "crack_intensity_factor": 0.1,
+            "total_crack_length_m": 0.03 * n,
+            "total_area_m2": area,
+            "crack_depth_mean_m": h * 1e-3,
+        },
+    }
 
 
 def test_parse_case():
@@ -35,9 +48,17 @@ def test_parse_case():
 
 
 def test_rows_table_and_figure(tmp_path):
-    rows = [study.row(f"{k}-h{h}", k, float(h), 2.0, fake_summary(k, h, n))
-            for k, h, n in (("bar", 8, 12), ("bar", 12, 9), ("bar", 16, 7),
-                            ("disc", 4, 20), ("disc", 8, 14), ("disc", 16, 9))]
+    rows = [
+        study.row(f"{k}-h{h}", k, float(h), 2.0, fake_summary(k, h, n))
+        for k, h, n in (
+            ("bar", 8, 12),
+            ("bar", 12, 9),
+            ("bar", 16, 7),
+            ("disc", 4, 20),
+            ("disc", 8, 14),
+            ("disc", 16, 9),
+        )
+    ]
     assert rows[0]["transverse_spacing_mm"] == pytest.approx(250 / 13)
     assert rows[0]["area_per_length_mm"] == pytest.approx(1e3 * 0.0075 / 0.36)
     text = study.table(rows)
@@ -62,8 +83,10 @@ def test_dry_run_and_existing_results(tmp_path, capsys):
 
 
 def test_spacing_study_series_and_figure(tmp_path):
-    rows = [study.row(c, "bar", 16.0, dx, fake_summary("bar", 16, n))
-            for c, dx, n in (("bar-h16-dx1.4", 1.4, 9), ("bar-h16", 2.0, 8), ("bar-h16-dx1.0", 1.0, 10))]
+    rows = [
+        study.row(c, "bar", 16.0, dx, fake_summary("bar", 16, n))
+        for c, dx, n in (("bar-h16-dx1.4", 1.4, 9), ("bar-h16", 2.0, 8), ("bar-h16-dx1.0", 1.0, 10))
+    ]
     rows.append(study.row("bar-h8", "bar", 8.0, 2.0, fake_summary("bar", 8, 12)))
     h, series = study.spacing_series(rows)
     assert h == 16.0
@@ -78,14 +101,24 @@ def test_spacing_study_series_and_figure(tmp_path):
 
 
 def test_include_earlier_rows(tmp_path, capsys):
-    earlier = [study.row(c, "bar", 16.0, dx, fake_summary("bar", 16, n))
-               for c, dx, n in (("bar-h16", 2.0, 8), ("bar-h16-dx1.4", 1.4, 9))]
+    earlier = [
+        study.row(c, "bar", 16.0, dx, fake_summary("bar", 16, n))
+        for c, dx, n in (("bar-h16", 2.0, 8), ("bar-h16-dx1.4", 1.4, 9))
+    ]
     (tmp_path / "earlier.json").write_text(json.dumps(earlier))
     # bar-h16-dx1.4 is read now (its summary exists) and replaces the included row; bar-h16 is kept
     (tmp_path / "bar-h16-dx1.4").mkdir()
     (tmp_path / "bar-h16-dx1.4" / "summary.json").write_text(json.dumps(fake_summary("bar", 16, 11)))
-    argv = ["--cases", "bar-h16-dx1.4", "--out", str(tmp_path), "--yade", "false",
-            "--include", str(tmp_path / "earlier.json")]
+    argv = [
+        "--cases",
+        "bar-h16-dx1.4",
+        "--out",
+        str(tmp_path),
+        "--yade",
+        "false",
+        "--include",
+        str(tmp_path / "earlier.json"),
+    ]
     assert study.main(argv) == 0
     rows = json.loads((tmp_path / "results.json").read_text())
     assert [(r["case"], r["transverse_cracks"]) for r in rows] == [("bar-h16", 8), ("bar-h16-dx1.4", 11)]
@@ -94,8 +127,11 @@ def test_include_earlier_rows(tmp_path, capsys):
     (tmp_path / "bad.json").write_text(json.dumps({"case": "bar-h16"}))
     del earlier[0]["cif"]
     (tmp_path / "short.json").write_text(json.dumps(earlier))
-    for bad, words in (("bad.json", "not a results.json"), ("short.json", "lacks cif"),
-                       ("missing.json", "cannot read")):
+    for bad, words in (
+        ("bad.json", "not a results.json"),
+        ("short.json", "lacks cif"),
+        ("missing.json", "cannot read"),
+    ):
         with pytest.raises(SystemExit):
             study.main(argv[:-1] + [str(tmp_path / bad)])
         err = capsys.readouterr().err

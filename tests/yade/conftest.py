@@ -8,7 +8,9 @@ import os
 import pytest
 
 if "YADE_PREFIX" not in os.environ:
-    raise RuntimeError("tests/yade must run through ctest (it sets YADE_PREFIX to the build tree's YADE prefix)")
+    raise RuntimeError(
+        "tests/yade must run through ctest (it sets YADE_PREFIX to the build tree's YADE prefix)"
+    )
 
 import yade  # noqa: E402, F401  (boots YADE: loads every plugin of the prefix)
 from yade import O  # noqa: E402
@@ -43,13 +45,16 @@ def measured(request):
     """Records a measured value of a validation test: measured(name, value). At the end of
     the session they are written to validation-measures.json in the working directory
     (ctest: the build directory), the source of the figures in doc/validation.md."""
+
     def record(name, value):
         _MEASURES[f"{request.node.name}: {name}"] = value
+
     return record
 
 
 def pytest_sessionfinish(session, exitstatus):
     if _MEASURES:
         import json
+
         with open("validation-measures.json", "w") as f:
             json.dump(_MEASURES, f, indent=1, sort_keys=True)

@@ -13,7 +13,9 @@ def elastic_material(young=1e6, poisson=0.3, density=1500.0, **kw):
     return hs.material(young=young, poisson=poisson, density=density, **kw)
 
 
-def block(nx, ny, nz, dx, mat, boundary=lambda i, j, k: False, origin=(0.0, 0.0, 0.0), skip=lambda i, j, k: False):
+def block(
+    nx, ny, nz, dx, mat, boundary=lambda i, j, k: False, origin=(0.0, 0.0, 0.0), skip=lambda i, j, k: False
+):
     """A lattice block of particles at cell centres; returns {(i, j, k): id}."""
     ids = {}
     for i in range(nx):
@@ -29,8 +31,16 @@ def block(nx, ny, nz, dx, mat, boundary=lambda i, j, k: False, origin=(0.0, 0.0,
 def bar_with_grips(n, section, dx, mat, grip=3, skip=lambda i, j, k: False):
     """A bar of n x section x section real particles along x, with `grip` layers of
     virtual particles at each end. Returns (ids, left grip ids, right grip ids)."""
-    ids = block(n + 2 * grip, section, section, dx, mat,
-                boundary=lambda i, j, k: i < grip or i >= n + grip, origin=(-grip * dx, 0, 0), skip=skip)
+    ids = block(
+        n + 2 * grip,
+        section,
+        section,
+        dx,
+        mat,
+        boundary=lambda i, j, k: i < grip or i >= n + grip,
+        origin=(-grip * dx, 0, 0),
+        skip=skip,
+    )
     left = [b for (i, j, k), b in ids.items() if i < grip]
     right = [b for (i, j, k), b in ids.items() if i >= n + grip]
     return ids, left, right

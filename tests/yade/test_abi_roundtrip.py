@@ -5,9 +5,17 @@ pkg/hmsph/yade/ at its declared offset), changed in C++, and read back in Python
 One wrong offset or type in the declarations breaks one of these equalities."""
 import pytest
 from yade import O, utils, wrapper
-from yade.wrapper import (FrictMat, ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, InteractionLoop,
-                          Ig2_Sphere_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
-                          Law2_ScGeom_FrictPhys_CundallStrack, NewtonIntegrator)
+from yade.wrapper import (
+    FrictMat,
+    ForceResetter,
+    InsertionSortCollider,
+    Bo1_Sphere_Aabb,
+    InteractionLoop,
+    Ig2_Sphere_Sphere_ScGeom,
+    Ip2_FrictMat_FrictMat_FrictPhys,
+    Law2_ScGeom_FrictPhys_CundallStrack,
+    NewtonIntegrator,
+)
 from yade.minieigenHP import Vector3
 
 Probe = wrapper.HmsphProbeEngine
@@ -15,13 +23,22 @@ Probe = wrapper.HmsphProbeEngine
 
 def two_spheres():
     mat = O.materials.append(FrictMat(young=1e7, poisson=0.3, frictionAngle=0.4, density=2000, label="m"))
-    ids = [O.bodies.append(utils.sphere((0, 0, 0), 0.1, material=mat)),
-           O.bodies.append(utils.sphere((0.19, 0, 0), 0.1, material=mat))]
+    ids = [
+        O.bodies.append(utils.sphere((0, 0, 0), 0.1, material=mat)),
+        O.bodies.append(utils.sphere((0.19, 0, 0), 0.1, material=mat)),
+    ]
     probe = Probe(label="probe")
-    O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()]),
-                 InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()],
-                                 [Law2_ScGeom_FrictPhys_CundallStrack()]),
-                 probe, NewtonIntegrator(damping=0.2)]
+    O.engines = [
+        ForceResetter(),
+        InsertionSortCollider([Bo1_Sphere_Aabb()]),
+        InteractionLoop(
+            [Ig2_Sphere_Sphere_ScGeom()],
+            [Ip2_FrictMat_FrictMat_FrictPhys()],
+            [Law2_ScGeom_FrictPhys_CundallStrack()],
+        ),
+        probe,
+        NewtonIntegrator(damping=0.2),
+    ]
     O.dt = 1e-6
     return ids, probe
 
@@ -47,7 +64,9 @@ def test_state_fields_round_trip():
     assert seen["stateClass"] == "State" and seen["stateIndex"] == s.dispIndex == -1  # the family's top class
     assert seen["oriW"] == pytest.approx(1.0)
 
-    Probe.writeBody(i, Vector3(0.5, 0.25, 0.125), Vector3(9, 8, 7), 3.25, 7, 0.3, 2e6, 0.6, Vector3(0.1, 0.2, 0.3))
+    Probe.writeBody(
+        i, Vector3(0.5, 0.25, 0.125), Vector3(9, 8, 7), 3.25, 7, 0.3, 2e6, 0.6, Vector3(0.1, 0.2, 0.3)
+    )
     assert tuple(s.pos) == (0.5, 0.25, 0.125)
     assert tuple(s.vel) == (9, 8, 7) and tuple(s.angVel) == (18, 16, 14)
     assert s.mass == 3.25 and tuple(s.inertia) == (3.25, 6.5, 9.75)
@@ -69,7 +88,12 @@ def test_body_shape_material_round_trip():
     assert seen["shapeClass"] == "Sphere" and seen["radius"] == 0.11
     assert close(seen["color"], (0.2, 0.4, 0.6)) and seen["wire"] is False and seen["highlight"] is False
     assert seen["materialClass"] == "FrictMat" and seen["materialId"] == 0 and seen["materialLabel"] == "m"
-    assert seen["density"] == 2000 and seen["young"] == 1e7 and seen["poisson"] == 0.3 and seen["frictionAngle"] == 0.4
+    assert (
+        seen["density"] == 2000
+        and seen["young"] == 1e7
+        and seen["poisson"] == 0.3
+        and seen["frictionAngle"] == 0.4
+    )
     assert seen["iterBorn"] == b.iterBorn and seen["timeBorn"] == b.timeBorn
 
     Probe.writeBody(i, b.state.pos, b.state.vel, 1.0, 0, 0.42, 5e6, 0.25, Vector3(1, 0, 0))
@@ -85,7 +109,9 @@ def test_bound_interaction_and_force_round_trip():
     O.run(2, True)
     seen = Probe.readBody(i)
     assert seen["boundClass"] == "Aabb" and seen["hasBoundFunctor"] is True
-    assert close(seen["boundMin"], tuple(O.bodies[i].bound.min)) and close(seen["boundMax"], tuple(O.bodies[i].bound.max))
+    assert close(seen["boundMin"], tuple(O.bodies[i].bound.min)) and close(
+        seen["boundMax"], tuple(O.bodies[i].bound.max)
+    )
     assert seen["nIntrs"] == 1 and seen["partners"] == [j]
     intr = O.interactions[i, j]
     got = Probe.readInteraction(i, j)

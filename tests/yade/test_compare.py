@@ -16,17 +16,52 @@ ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "compare.py"
 
 #: A short bar: 60 x 10 x 4 mm at 2 mm, 300 particles per model (+ their bases).
-SMALL = ["--length", "60", "--width", "10", "--thickness", "4", "--spacing", "2",
-         "--shrinkage", "-0.03", "--duration", "0.05", "--threads", "1",
-         "--progress-period", "1"]
+SMALL = [
+    "--length",
+    "60",
+    "--width",
+    "10",
+    "--thickness",
+    "4",
+    "--spacing",
+    "2",
+    "--shrinkage",
+    "-0.03",
+    "--duration",
+    "0.05",
+    "--threads",
+    "1",
+    "--progress-period",
+    "1",
+]
 
-ROW_KEYS = ["status", "particles", "fixed_particles", "interactions", "time_steps", "dt_s",
-            "simulated_time_s", "wall_time_s", "process_wall_time_s", "process_cpu_time_s",
-            "peak_memory_mb",
-            "first_crack_shrinkage", "final_shrinkage", "cracked_particles",
-            "n_transverse_cracks", "transverse_spacing_mean_mm", "transverse_spacing_ends_mm",
-            "crack_intensity_factor", "total_crack_length_mm", "mean_crack_width_mm",
-            "n_segments", "n_junctions", "n_clods", "crack_depth_mean_mm", "crack_depth_max_mm"]
+ROW_KEYS = [
+    "status",
+    "particles",
+    "fixed_particles",
+    "interactions",
+    "time_steps",
+    "dt_s",
+    "simulated_time_s",
+    "wall_time_s",
+    "process_wall_time_s",
+    "process_cpu_time_s",
+    "peak_memory_mb",
+    "first_crack_shrinkage",
+    "final_shrinkage",
+    "cracked_particles",
+    "n_transverse_cracks",
+    "transverse_spacing_mean_mm",
+    "transverse_spacing_ends_mm",
+    "crack_intensity_factor",
+    "total_crack_length_mm",
+    "mean_crack_width_mm",
+    "n_segments",
+    "n_junctions",
+    "n_clods",
+    "crack_depth_mean_mm",
+    "crack_depth_max_mm",
+]
 
 
 def _env():
@@ -58,11 +93,12 @@ def _is_number(v):
 
 def _check_figure(path, min_dark=50):
     from matplotlib import image
+
     img = image.imread(str(path))
     assert img.ndim == 3 and img.shape[0] >= 300 and img.shape[1] >= 600
     grey = img[..., :3].mean(axis=2)
-    assert grey.std() > 0.05                      # not blank
-    assert np.count_nonzero(grey < 0.1) >= min_dark   # black crack pixels
+    assert grey.std() > 0.05  # not blank
+    assert np.count_nonzero(grey < 0.1) >= min_dark  # black crack pixels
 
 
 def _check_model_column(rows, model, *, live=True):
@@ -72,7 +108,7 @@ def _check_model_column(rows, model, *, live=True):
             continue
         v = rows[key][model]
         if key == "transverse_spacing_mean_mm" and rows["n_transverse_cracks"][model] < 2:
-            assert v is None                      # undefined for fewer than two cracks
+            assert v is None  # undefined for fewer than two cracks
             continue
         assert _is_number(v), (model, key, v)
     # It cracked.
@@ -92,7 +128,7 @@ def test_both_models_table_and_figure(both):
     for m in ("SPH", "DEM"):
         assert any(line.startswith(f"[{m}] iter ") for line in p.stdout.splitlines()), m
         assert f"[{m}] done:" in p.stdout
-    assert "transverse cracks" in p.stdout          # the printed table
+    assert "transverse cracks" in p.stdout  # the printed table
     doc = json.loads((out / "comparison.json").read_text())
     assert doc["mode"] == "runs"
     rows = _rows(doc)
@@ -101,7 +137,7 @@ def test_both_models_table_and_figure(both):
         _check_model_column(rows, m)
         info = doc["models"][m]
         assert info["exit_status"] == 0
-        assert info["measures_match_saved"] is True   # maps rebuilt from the outputs
+        assert info["measures_match_saved"] is True  # maps rebuilt from the outputs
         assert info["process_peak_memory_mb"] > 50
         assert Path(info["log"]).is_file()
         # The child's own summary, wall time and memory.
@@ -129,7 +165,9 @@ def test_from_outputs_reads_the_same(both, tmp_path):
     assert p.returncode == 0
     again = tmp_path / "again"
     # Given DEM first: the folders are told apart by their summaries.
-    q = _run(["--from-outputs", str(out / "dem"), str(out / "sph"), "--out", str(again)], tmp_path, timeout=120)
+    q = _run(
+        ["--from-outputs", str(out / "dem"), str(out / "sph"), "--out", str(again)], tmp_path, timeout=120
+    )
     assert q.returncode == 0, q.stdout[-3000:] + q.stderr[-3000:]
     doc = json.loads((again / "comparison.json").read_text())
     assert doc["mode"] == "from_outputs"
@@ -147,10 +185,12 @@ def test_a_failed_model_is_reported_and_the_other_shown(tmp_path):
     # A yade command whose DEM run fails at run time (exit status 3); SPH runs.
     fake = tmp_path / "fake-yade"
     real = " ".join(f"'{c}'" for c in yade_command())
-    fake.write_text("#!/bin/sh\n"
-                    "case \"$*\" in *dem_werribee.py*) "
-                    "echo 'dem_werribee.py: error: simulated failure' >&2; exit 3;; esac\n"
-                    f"exec {real} \"$@\"\n")
+    fake.write_text(
+        "#!/bin/sh\n"
+        'case "$*" in *dem_werribee.py*) '
+        "echo 'dem_werribee.py: error: simulated failure' >&2; exit 3;; esac\n"
+        f'exec {real} "$@"\n'
+    )
     fake.chmod(fake.stat().st_mode | stat.S_IXUSR)
     out = tmp_path / "cmp"
     p = _run(SMALL + ["--duration", "0.02", "--yade", str(fake), "--out", str(out)], tmp_path)
@@ -165,7 +205,7 @@ def test_a_failed_model_is_reported_and_the_other_shown(tmp_path):
     assert _is_number(rows["crack_intensity_factor"]["SPH"]) and rows["cracked_particles"]["SPH"] > 0
     md = (out / "comparison.md").read_text()
     assert "DEM run failed: exit status 3" in md and "simulated failure" in md
-    _check_figure(out / "comparison.png", min_dark=10)   # the SPH maps alone
+    _check_figure(out / "comparison.png", min_dark=10)  # the SPH maps alone
 
 
 def test_bad_option_stops_before_running(tmp_path):

@@ -17,19 +17,47 @@ from hmsph.framework import summary
 ROOT = Path(__file__).resolve().parents[2]
 
 # 12 x 4 x 3 real particles + 18 x 10 x 3 virtual; about 300 steps.
-TINY_BAR = dict(length=0.024, width=0.008, thickness=0.006, spacing=0.002, shrinkage=-0.05,
-                duration=0.025, vtk_frames=4, progress_period=1000.0)
-TINY_DISC = dict(diameter=0.012, thickness=0.004, spacing=0.002, duration=0.004,
-                 vtk_frames=2, progress_period=1000.0)
+TINY_BAR = dict(
+    length=0.024,
+    width=0.008,
+    thickness=0.006,
+    spacing=0.002,
+    shrinkage=-0.05,
+    duration=0.025,
+    vtk_frames=4,
+    progress_period=1000.0,
+)
+TINY_DISC = dict(
+    diameter=0.012, thickness=0.004, spacing=0.002, duration=0.004, vtk_frames=2, progress_period=1000.0
+)
 
 SCHEMA = {
-    "model": str, "sample": dict, "particles": int, "fixed_particles": int,
-    "interactions": int, "time_steps": int, "dt_s": float, "simulated_time_s": float,
-    "wall_time_s": float, "peak_memory_mb": float, "first_crack_shrinkage": (float, type(None)),
-    "final_shrinkage": float, "full_fractures": int, "measures": dict, "parameters": dict,
+    "model": str,
+    "sample": dict,
+    "particles": int,
+    "fixed_particles": int,
+    "interactions": int,
+    "time_steps": int,
+    "dt_s": float,
+    "simulated_time_s": float,
+    "wall_time_s": float,
+    "peak_memory_mb": float,
+    "first_crack_shrinkage": (float, type(None)),
+    "final_shrinkage": float,
+    "full_fractures": int,
+    "measures": dict,
+    "parameters": dict,
 }
-VTK_ARRAYS = {"id", "damage", "maxDamage", "fullFractures", "crackOpening", "stress",
-              "displacement", "shrinkage"}
+VTK_ARRAYS = {
+    "id",
+    "damage",
+    "maxDamage",
+    "fullFractures",
+    "crackOpening",
+    "stress",
+    "displacement",
+    "shrinkage",
+}
 
 
 def check_schema(summ):
@@ -38,16 +66,22 @@ def check_schema(summ):
         assert isinstance(summ[key], types), (key, type(summ[key]))
         assert not isinstance(summ[key], bool), key
     assert summ["model"] == "SPH"
-    assert summary.problems(summ) == []          # the framework's schema, the same keys
+    assert summary.problems(summ) == []  # the framework's schema, the same keys
     for key in ("dims_m", "spacing_m"):
         assert key in summ["sample"]
-    for key in ("crack_intensity_factor", "n_segments", "n_clods", "total_crack_length_m",
-                "n_transverse_cracks"):
+    for key in (
+        "crack_intensity_factor",
+        "n_segments",
+        "n_clods",
+        "total_crack_length_m",
+        "n_transverse_cracks",
+    ):
         assert key in summ["measures"]
 
 
 def check_vtk(out, n_points, prefix="sph-"):
     import vtk
+
     files = sorted(out.glob(prefix + "*.vtu"))
     assert len(files) >= 2
     pvd = ET.parse(out / (prefix + "series.pvd")).getroot()
@@ -68,11 +102,12 @@ def check_vtk(out, n_points, prefix="sph-"):
 
 def check_png(path, size):
     import matplotlib.image as mpimg
+
     img = mpimg.imread(str(path))
     assert img.shape[:2] == size
     rgb = img[..., :3].reshape(-1, 3)
-    assert len(np.unique(np.round(rgb, 2), axis=0)) > 10      # not blank
-    assert (rgb.min(axis=1) < 0.5).mean() > 0.01               # something dark is drawn
+    assert len(np.unique(np.round(rgb, 2), axis=0)) > 10  # not blank
+    assert (rgb.min(axis=1) < 0.5).mean() > 0.01  # something dark is drawn
 
 
 def test_tiny_bar_end_to_end(tmp_path):
@@ -104,7 +139,7 @@ def test_tiny_disc_linear_shrinkage(tmp_path):
     out = tmp_path / "disc"
     summ = runs.run("disc", dict(TINY_DISC, out=str(out), threads=1), progress=None)
     check_schema(summ)
-    assert summ["measures"]["n_transverse_cracks"] is None   # not a bar
+    assert summ["measures"]["n_transverse_cracks"] is None  # not a bar
     f = np.load(out / "fields.npz")
     z = f["refPos"][:, 2]
     top, bottom = z > z.max() - 1e-9, z < z.min() + 1e-9
@@ -116,8 +151,9 @@ def test_tiny_disc_linear_shrinkage(tmp_path):
 
 def test_background_run_writes_outputs(tmp_path):
     out = tmp_path / "bg"
-    r = runs.run("bar", dict(TINY_BAR, duration=0.005, out=str(out), threads=1),
-                 progress=None, background=True)
+    r = runs.run(
+        "bar", dict(TINY_BAR, duration=0.005, out=str(out), threads=1), progress=None, background=True
+    )
     assert isinstance(r, runs.Run)
     O.wait()
     assert r.controller.done and r.controller.error is None
@@ -126,21 +162,24 @@ def test_background_run_writes_outputs(tmp_path):
     assert summ["final_shrinkage"] == pytest.approx(-0.05)
 
 
-@pytest.mark.parametrize("kind, opts, name", [
-    ("bar", {"spacing": 0.01}, "spacing"),                 # larger than the 8 mm thickness
-    ("bar", {"thickness": -0.008}, "thickness"),
-    ("bar", {"length": 0.0}, "length"),
-    ("bar", {"gwc": 150.0}, "gwc"),
-    ("bar", {"gwc": 0.8}, "gwc"),
-    ("bar", {"shrinkage": 0.05}, "shrinkage"),
-    ("bar", {"damping": 1.0}, "damping"),
-    ("bar", {"duration": 0.0}, "duration"),
-    ("bar", {"density_scale": float("nan")}, "density_scale"),
-    ("bar", {"threads": 0}, "threads"),
-    ("disc", {"spacing": 0.005, "thickness": 0.004}, "spacing"),
-    ("disc", {"diameter": -1.0}, "diameter"),
-    ("disc", {"top_shrinkage": 0.02}, "top_shrinkage"),
-])
+@pytest.mark.parametrize(
+    "kind, opts, name",
+    [
+        ("bar", {"spacing": 0.01}, "spacing"),  # larger than the 8 mm thickness
+        ("bar", {"thickness": -0.008}, "thickness"),
+        ("bar", {"length": 0.0}, "length"),
+        ("bar", {"gwc": 150.0}, "gwc"),
+        ("bar", {"gwc": 0.8}, "gwc"),
+        ("bar", {"shrinkage": 0.05}, "shrinkage"),
+        ("bar", {"damping": 1.0}, "damping"),
+        ("bar", {"duration": 0.0}, "duration"),
+        ("bar", {"density_scale": float("nan")}, "density_scale"),
+        ("bar", {"threads": 0}, "threads"),
+        ("disc", {"spacing": 0.005, "thickness": 0.004}, "spacing"),
+        ("disc", {"diameter": -1.0}, "diameter"),
+        ("disc", {"top_shrinkage": 0.02}, "top_shrinkage"),
+    ],
+)
 def test_bad_input_raises_before_building(kind, opts, name, tmp_path):
     with pytest.raises(ValueError, match=name):
         runs.run(kind, dict(opts, out=str(tmp_path / "x")), progress=None)
@@ -156,18 +195,34 @@ def test_command_line_units_and_defaults():
     assert opts["shrinkage"] == -0.03
     setup = runs.prepare("bar", opts)
     assert setup.opts["out"] == str(Path("out") / "werribee-h12-dx1.5")
-    assert runs.prepare("disc", runs.parse_options("disc", [])).opts["out"] == str(Path("out") / "disc-h8-dx2")
+    assert runs.prepare("disc", runs.parse_options("disc", [])).opts["out"] == str(
+        Path("out") / "disc-h8-dx2"
+    )
 
 
 def test_script_end_to_end(tmp_path):
     out = tmp_path / "script"
-    cmd = yade_command() + ["-n", "-x", str(ROOT / "scripts" / "werribee.py"),
-                             "--length", "24", "--width", "8", "--thickness", "6",
-                             "--duration", "0.01", "--vtk-every", "50", "--out", str(out)]
+    cmd = yade_command() + [
+        "-n",
+        "-x",
+        str(ROOT / "scripts" / "werribee.py"),
+        "--length",
+        "24",
+        "--width",
+        "8",
+        "--thickness",
+        "6",
+        "--duration",
+        "0.01",
+        "--vtk-every",
+        "50",
+        "--out",
+        str(out),
+    ]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     assert "done:" in p.stdout
-    assert "iter " in p.stdout                      # the progress line
+    assert "iter " in p.stdout  # the progress line
     summ = json.loads((out / "summary.json").read_text())
     check_schema(summ)
     assert summ["particles"] == 144
@@ -175,14 +230,21 @@ def test_script_end_to_end(tmp_path):
     check_vtk(out, 144)
 
 
-@pytest.mark.parametrize("args, word", [
-    (["--spacing", "10"], "spacing"),
-    (["--thickness", "-8"], "thickness"),
-    (["--gwc", "150"], "gwc"),
-])
+@pytest.mark.parametrize(
+    "args, word",
+    [
+        (["--spacing", "10"], "spacing"),
+        (["--thickness", "-8"], "thickness"),
+        (["--gwc", "150"], "gwc"),
+    ],
+)
 def test_script_bad_input_one_line(tmp_path, args, word):
-    cmd = yade_command() + ["-n", "-x", str(ROOT / "scripts" / "werribee.py")] + args \
+    cmd = (
+        yade_command()
+        + ["-n", "-x", str(ROOT / "scripts" / "werribee.py")]
+        + args
         + ["--out", str(tmp_path / "x")]
+    )
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert p.returncode == 2
     assert "Traceback" not in p.stderr

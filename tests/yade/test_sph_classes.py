@@ -11,15 +11,36 @@ from yade import O, wrapper as w
 import hmsph.scene as hs
 from sph_cases import block, relative_difference, snapshot, stress_engine
 
-PLUGIN_CLASSES = ["SphParticle", "Bo1_SphParticle_Aabb", "FracturingSphMat", "FracturingSphState", "SphGeom", "SphPhys",
-                  "Ig2_SphParticle_SphParticle_SphGeom", "Ip2_FracturingSphMat_FracturingSphMat_SphPhys",
-                  "Law2_SphGeom_SphPhys_FracturingSph", "SphStressEngine", "SphShrinkageEngine", "SphTimeStepper",
-                  "SphVtkRecorder"]
-BASES = {"SphParticle": "Sphere", "Bo1_SphParticle_Aabb": "BoundFunctor", "FracturingSphMat": "FrictMat",
-         "FracturingSphState": "State", "SphGeom": "IGeom", "SphPhys": "IPhys",
-         "Ig2_SphParticle_SphParticle_SphGeom": "IGeomFunctor", "Ip2_FracturingSphMat_FracturingSphMat_SphPhys": "IPhysFunctor",
-         "Law2_SphGeom_SphPhys_FracturingSph": "LawFunctor", "SphStressEngine": "GlobalEngine",
-         "SphShrinkageEngine": "GlobalEngine", "SphTimeStepper": "GlobalEngine", "SphVtkRecorder": "GlobalEngine"}
+PLUGIN_CLASSES = [
+    "SphParticle",
+    "Bo1_SphParticle_Aabb",
+    "FracturingSphMat",
+    "FracturingSphState",
+    "SphGeom",
+    "SphPhys",
+    "Ig2_SphParticle_SphParticle_SphGeom",
+    "Ip2_FracturingSphMat_FracturingSphMat_SphPhys",
+    "Law2_SphGeom_SphPhys_FracturingSph",
+    "SphStressEngine",
+    "SphShrinkageEngine",
+    "SphTimeStepper",
+    "SphVtkRecorder",
+]
+BASES = {
+    "SphParticle": "Sphere",
+    "Bo1_SphParticle_Aabb": "BoundFunctor",
+    "FracturingSphMat": "FrictMat",
+    "FracturingSphState": "State",
+    "SphGeom": "IGeom",
+    "SphPhys": "IPhys",
+    "Ig2_SphParticle_SphParticle_SphGeom": "IGeomFunctor",
+    "Ip2_FracturingSphMat_FracturingSphMat_SphPhys": "IPhysFunctor",
+    "Law2_SphGeom_SphPhys_FracturingSph": "LawFunctor",
+    "SphStressEngine": "GlobalEngine",
+    "SphShrinkageEngine": "GlobalEngine",
+    "SphTimeStepper": "GlobalEngine",
+    "SphVtkRecorder": "GlobalEngine",
+}
 
 
 @pytest.mark.parametrize("name", PLUGIN_CLASSES)
@@ -55,19 +76,33 @@ def test_keyword_constructor_and_errors_name_the_attribute():
     assert s.damage == 0.25
 
 
-@pytest.mark.parametrize("attr, value, message", [
-    ("young", -1.0, "young must be positive"), ("poisson", 0.5, r"poisson must be in \(-1, 0.5\)"),
-    ("tensileStrength", 0.0, "tensileStrength must be positive"), ("cohesion", -5.0, "cohesion must be positive"),
-    ("fractureEnergyI", 0.0, "fractureEnergyI"), ("fractureEnergyII", float("nan"), "fractureEnergyII"),
-    ("frictionAngle", math.radians(90), r"frictionAngle must be in \[0, pi/2\)"), ("frictionAngle", -0.1, "frictionAngle"),
-    ("density", 0.0, "density"), ("kernel", "Gaussian", "kernel must be 'CubicSpline' or 'WendlandC2'"),
-    ("smoothingRatio", 0.0, "smoothingRatio"), ("crackPenalty", -1.0, "crackPenalty"),
-])
+@pytest.mark.parametrize(
+    "attr, value, message",
+    [
+        ("young", -1.0, "young must be positive"),
+        ("poisson", 0.5, r"poisson must be in \(-1, 0.5\)"),
+        ("tensileStrength", 0.0, "tensileStrength must be positive"),
+        ("cohesion", -5.0, "cohesion must be positive"),
+        ("fractureEnergyI", 0.0, "fractureEnergyI"),
+        ("fractureEnergyII", float("nan"), "fractureEnergyII"),
+        ("frictionAngle", math.radians(90), r"frictionAngle must be in \[0, pi/2\)"),
+        ("frictionAngle", -0.1, "frictionAngle"),
+        ("density", 0.0, "density"),
+        ("kernel", "Gaussian", "kernel must be 'CubicSpline' or 'WendlandC2'"),
+        ("smoothingRatio", 0.0, "smoothingRatio"),
+        ("crackPenalty", -1.0, "crackPenalty"),
+    ],
+)
 def test_invalid_material_parameters_raise_at_construction(attr, value, message):
     with pytest.raises(ValueError, match=r"FracturingSphMat\." + message):
         w.FracturingSphMat(**{attr: value})
     m = w.FracturingSphMat()
-    if attr in ("young", "poisson", "density", "frictionAngle"):  # FrictMat's own properties: checked by updateAttrs
+    if attr in (
+        "young",
+        "poisson",
+        "density",
+        "frictionAngle",
+    ):  # FrictMat's own properties: checked by updateAttrs
         with pytest.raises(ValueError, match=attr):
             m.updateAttrs({attr: value})
     else:
@@ -78,13 +113,17 @@ def test_invalid_material_parameters_raise_at_construction(attr, value, message)
 
 
 def test_invalid_engine_and_shape_parameters_raise():
-    for cls, kw, text in [(w.SphShrinkageEngine, dict(duration=0), "duration"),
-                          (w.SphShrinkageEngine, dict(mode="radial"), "mode"),
-                          (w.SphShrinkageEngine, dict(mode="linear", zBottom=1, zTop=0.5), "zTop"),
-                          (w.SphTimeStepper, dict(courant=1.5), "courant"), (w.SphTimeStepper, dict(period=0), "period"),
-                          (w.SphParticle, dict(spacing=-1e-3), "spacing"), (w.SphStressEngine, dict(colorBy="rainbow"), "colorBy"),
-                          (w.SphVtkRecorder, dict(iterPeriod=-1), "iterPeriod"),
-                          (w.Bo1_SphParticle_Aabb, dict(aabbEnlargeFactor=0.5), "aabbEnlargeFactor")]:
+    for cls, kw, text in [
+        (w.SphShrinkageEngine, dict(duration=0), "duration"),
+        (w.SphShrinkageEngine, dict(mode="radial"), "mode"),
+        (w.SphShrinkageEngine, dict(mode="linear", zBottom=1, zTop=0.5), "zTop"),
+        (w.SphTimeStepper, dict(courant=1.5), "courant"),
+        (w.SphTimeStepper, dict(period=0), "period"),
+        (w.SphParticle, dict(spacing=-1e-3), "spacing"),
+        (w.SphStressEngine, dict(colorBy="rainbow"), "colorBy"),
+        (w.SphVtkRecorder, dict(iterPeriod=-1), "iterPeriod"),
+        (w.Bo1_SphParticle_Aabb, dict(aabbEnlargeFactor=0.5), "aabbEnlargeFactor"),
+    ]:
         with pytest.raises(ValueError, match=text):
             cls(**kw)
 
@@ -122,13 +161,16 @@ def test_nan_or_runaway_velocity_stops_the_run_naming_iteration_and_body():
     O.engines = hs.engines()
     O.run(2, True)
     O.bodies[ids[(2, 2, 2)]].state.vel = (0, 1e4, 0)
-    with pytest.raises(RuntimeError, match=rf"at iteration \d+, body #{ids[(2, 2, 2)]}: its speed .* exceeds maxSpeed"):
+    with pytest.raises(
+        RuntimeError, match=rf"at iteration \d+, body #{ids[(2, 2, 2)]}: its speed .* exceeds maxSpeed"
+    ):
         O.run(3, True)
 
 
 def shrinking_bar(threads=None):
     """A small cracking scene: a bar on a fixed base, shrinking fast."""
     import hmsph.samples as smp
+
     mat = hs.material()
     hs.add_sample(smp.werribee_bar(length=0.04, width=0.008, thickness=0.006, spacing=0.002), mat)
     O.engines = hs.engines(damping=0.6, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.04, duration=0.02))
@@ -152,7 +194,10 @@ def test_save_at_mid_time_reload_and_continue_matches_an_uninterrupted_run(tmp_p
     O.run(250, True)
     reloaded = snapshot()
     for key in ("pos", "vel", "stress", "crack"):
-        assert relative_difference(reloaded[key], uninterrupted[key]) < 1e-12, (key, relative_difference(reloaded[key], uninterrupted[key]))
+        assert relative_difference(reloaded[key], uninterrupted[key]) < 1e-12, (
+            key,
+            relative_difference(reloaded[key], uninterrupted[key]),
+        )
 
 
 def test_one_and_two_threads_give_the_same_cracks_and_stresses():
@@ -177,8 +222,10 @@ def test_one_and_two_threads_give_the_same_cracks_and_stresses():
 def test_every_class_survives_save_and_load(tmp_path, suffix):
     mat = hs.material(tensileStrength=900.0, kernel="WendlandC2", label="clay")
     ids = block(3, 3, 3, 0.002, mat, boundary=lambda i, j, k: k == 0)
-    O.engines = hs.engines(shrinkage=w.SphShrinkageEngine(mode="linear", topShrinkage=-0.03, zTop=0.006),
-                           extra=[w.SphVtkRecorder(fileName=str(tmp_path / "v-"), iterPeriod=0)])
+    O.engines = hs.engines(
+        shrinkage=w.SphShrinkageEngine(mode="linear", topShrinkage=-0.03, zTop=0.006),
+        extra=[w.SphVtkRecorder(fileName=str(tmp_path / "v-"), iterPeriod=0)],
+    )
     O.run(3, True)
     s = O.bodies[ids[(1, 1, 1)]].state
     s.severed = [ids[(0, 0, 0)]]
@@ -191,7 +238,10 @@ def test_every_class_survives_save_and_load(tmp_path, suffix):
     O.save(path)
     O.reset()
     O.load(path)
-    assert O.bodies[0].material.dict()["tensileStrength"] == 900.0 and O.bodies[0].material.kernel == "WendlandC2"
+    assert (
+        O.bodies[0].material.dict()["tensileStrength"] == 900.0
+        and O.bodies[0].material.kernel == "WendlandC2"
+    )
     for b in O.bodies:
         shape, state = before[b.id]
         assert type(b.shape).__name__ == "SphParticle" and type(b.state).__name__ == "FracturingSphState"
@@ -199,10 +249,22 @@ def test_every_class_survives_save_and_load(tmp_path, suffix):
         assert str(b.state.dict()) == str(state)
     again = O.interactions[intr.id1, intr.id2]
     assert str(again.geom.dict()) == str(geom) and str(again.phys.dict()) == str(phys)
-    assert [type(e).__name__ for e in O.engines][3:6] == ["SphStressEngine", "SphShrinkageEngine", "SphTimeStepper"]
-    statistics = ("nParticles", "nCracked", "nActiveCracks", "nFullyFractured", "maxDamage")  # not saved: of the last step
+    assert [type(e).__name__ for e in O.engines][3:6] == [
+        "SphStressEngine",
+        "SphShrinkageEngine",
+        "SphTimeStepper",
+    ]
+    statistics = (
+        "nParticles",
+        "nCracked",
+        "nActiveCracks",
+        "nFullyFractured",
+        "maxDamage",
+    )  # not saved: of the last step
     for e, d in list(zip(O.engines, engines))[3:6]:  # the plugin's engines (YADE's own hold object addresses)
-        assert {k: v for k, v in e.dict().items() if k not in statistics} == {k: v for k, v in d.items() if k not in statistics}
+        assert {k: v for k, v in e.dict().items() if k not in statistics} == {
+            k: v for k, v in d.items() if k not in statistics
+        }
     O.run(2, True)  # and it runs on
 
 
@@ -216,9 +278,12 @@ def test_three_line_yade_script_creates_saves_and_reloads_each_class(tmp_path):
         "import hmsph.scene as hs; O.bodies.append(hs.particle((0,0,0),1e-3,objs[2])); "
         "O.engines=hs.engines(); O.step()\n"
         f"O.save('{tmp_path}/s.xml'); O.load('{tmp_path}/s.xml'); "
-        "print('RELOADED', O.iter, type(O.bodies[0].shape).__name__)\n")
+        "print('RELOADED', O.iter, type(O.bodies[0].shape).__name__)\n"
+    )
     env = dict(os.environ)
-    res = subprocess.run(["yade", "-n", "-x", str(script)], capture_output=True, text=True, env=env, timeout=300)
+    res = subprocess.run(
+        ["yade", "-n", "-x", str(script)], capture_output=True, text=True, env=env, timeout=300
+    )
     assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
     for c in PLUGIN_CLASSES:
         assert f"\n{c} {{" in res.stdout

@@ -18,8 +18,11 @@ def test_shrinkage_modes_ramp_the_imposed_eigenstrain():
     z0, z1 = 1.5 * dx, 3.5 * dx  # bottom and top real layers
     for mode, kw, expected in [
         ("uniform", dict(finalShrinkage=-0.03), lambda s: -0.03),
-        ("linear", dict(topShrinkage=-0.02, bottomShrinkage=-0.01, zBottom=z0, zTop=z1),
-         lambda s: -0.01 - 0.01 * (s.refPos[2] - z0) / (z1 - z0)),
+        (
+            "linear",
+            dict(topShrinkage=-0.02, bottomShrinkage=-0.01, zBottom=z0, zTop=z1),
+            lambda s: -0.01 - 0.01 * (s.refPos[2] - z0) / (z1 - z0),
+        ),
         ("perParticle", {}, lambda s: s.finalShrinkage),
     ]:
         for b in O.bodies:
@@ -77,10 +80,13 @@ def test_time_stepper_sets_the_cfl_step():
 def test_vtk_series_opens_with_vtk_and_holds_the_fields(tmp_path):
     vtk = pytest.importorskip("vtk")
     from vtk.util.numpy_support import vtk_to_numpy
+
     mat = hs.material()
     block(4, 3, 3, 0.002, mat, boundary=lambda i, j, k: k == 0)
     rec = w.SphVtkRecorder(fileName=str(tmp_path / "out" / "run-"), iterPeriod=5)
-    O.engines = hs.engines(damping=0.5, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.03, duration=1e-3), extra=[rec])
+    O.engines = hs.engines(
+        damping=0.5, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.03, duration=1e-3), extra=[rec]
+    )
     O.run(11, True)
     assert rec.nDone == 3 and rec.iters == [0, 5, 10]
     index = ET.parse(str(tmp_path / "out" / "run-series.pvd")).getroot()
@@ -93,8 +99,17 @@ def test_vtk_series_opens_with_vtk_and_holds_the_fields(tmp_path):
     real = [b for b in O.bodies if not b.state.isBoundary]
     assert grid.GetNumberOfPoints() == len(real) == 24
     pd = grid.GetPointData()
-    for name, comps in [("damage", 1), ("stress", 9), ("crackNormal", 3), ("crackOpening", 1), ("velocity", 3),
-                        ("displacement", 3), ("fullFractures", 1), ("vonMises", 1), ("id", 1)]:
+    for name, comps in [
+        ("damage", 1),
+        ("stress", 9),
+        ("crackNormal", 3),
+        ("crackOpening", 1),
+        ("velocity", 3),
+        ("displacement", 3),
+        ("fullFractures", 1),
+        ("vonMises", 1),
+        ("id", 1),
+    ]:
         arr = pd.GetArray(name)
         assert arr is not None and arr.GetNumberOfComponents() == comps, name
     with_base = w.SphVtkRecorder(fileName=str(tmp_path / "all-"), boundary=True, iterPeriod=0).write()

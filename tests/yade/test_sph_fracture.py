@@ -18,11 +18,25 @@ L, B, H, NOTCH = 0.048, 0.012, 0.012, 0.006  # bar, width, height, notch depth [
 
 
 def notched_bar(dx):
-    mat = hs.material(young=E, poisson=0.2, density=1500, tensileStrength=STRENGTH, cohesion=STRENGTH,
-                      fractureEnergyI=G_I, fractureEnergyII=G_I)
+    mat = hs.material(
+        young=E,
+        poisson=0.2,
+        density=1500,
+        tensileStrength=STRENGTH,
+        cohesion=STRENGTH,
+        fractureEnergyI=G_I,
+        fractureEnergyII=G_I,
+    )
     # 8 mm next to each grip is ten times stronger: the bar must break at the notch, not at a grip
-    strong = hs.material(young=E, poisson=0.2, density=1500, tensileStrength=10 * STRENGTH, cohesion=10 * STRENGTH,
-                         fractureEnergyI=G_I, fractureEnergyII=G_I)
+    strong = hs.material(
+        young=E,
+        poisson=0.2,
+        density=1500,
+        tensileStrength=10 * STRENGTH,
+        cohesion=10 * STRENGTH,
+        fractureEnergyI=G_I,
+        fractureEnergyII=G_I,
+    )
     nx, ny, nz, grip = round(L / dx), round(B / dx), round(H / dx), 3
     zone = round(0.008 / dx)
     left, right = [], []
@@ -30,8 +44,11 @@ def notched_bar(dx):
         for j in range(ny):
             for k in range(nz):
                 m = strong if i < zone or i >= nx - zone else mat
-                b = O.bodies.append(hs.particle(((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx), dx, m,
-                                                boundary=i < 0 or i >= nx))
+                b = O.bodies.append(
+                    hs.particle(
+                        ((i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx), dx, m, boundary=i < 0 or i >= nx
+                    )
+                )
                 (left if i < 0 else right if i >= nx else []).append(b)
     # The notch: a pre-existing crack, i.e. the pairs crossing the mid-plane x = L/2 above
     # H - NOTCH are cut from the start (the mid-plane lies between two particle columns).
@@ -69,7 +86,11 @@ def test_notched_bar_cracks_at_the_notch_and_dissipates_G_I(dx, measured):
         O.run(200, True)
         history.append((O.time, total_dissipation()))
         # separated: the ligament has broken through, and no more energy goes into cracks
-        if engine.nFullyFractured >= ligament and len(history) > 5 and history[-1][1] <= 1.002 * history[-6][1]:
+        if (
+            engine.nFullyFractured >= ligament
+            and len(history) > 5
+            and history[-1][1] <= 1.002 * history[-6][1]
+        ):
             break
     assert engine.nFullyFractured >= ligament, "the bar did not break"
     energy = history[-1][1] / area

@@ -81,7 +81,10 @@ def test_elastic_bar_stress_matches_young_times_strain(measured):
     speed = strain * n * dx / ramp
     O.engines = hs.engines(damping=0.8, extra=[w.PyRunner(iterPeriod=1, command="pullRight()")])
     import builtins
-    builtins.pullRight = lambda: [setattr(O.bodies[i].state, "vel", (speed if O.time < ramp else 0.0, 0, 0)) for i in right]
+
+    builtins.pullRight = lambda: [
+        setattr(O.bodies[i].state, "vel", (speed if O.time < ramp else 0.0, 0, 0)) for i in right
+    ]
     run_until(2 * ramp, 200)
     x, u, sxx, syy = [], [], [], []
     for s in real_states():
@@ -105,8 +108,13 @@ def test_longitudinal_wave_travels_at_the_bar_speed(measured):
     ids, left, right = bar_with_grips(n, 4, dx, mat, grip=3)
     v0, rise = 1e-4, 3e-3
     import builtins
-    builtins.pushLeft = lambda: [setattr(O.bodies[i].state, "vel",
-                                         (v0 * 0.5 * (1 - math.cos(math.pi * min(O.time / rise, 1.0))), 0, 0)) for i in left]
+
+    builtins.pushLeft = lambda: [
+        setattr(
+            O.bodies[i].state, "vel", (v0 * 0.5 * (1 - math.cos(math.pi * min(O.time / rise, 1.0))), 0, 0)
+        )
+        for i in left
+    ]
     O.engines = hs.engines(damping=0.0, courant=0.2, extra=[w.PyRunner(iterPeriod=1, command="pushLeft()")])
     stations = {0.04: None, 0.10: None}
     columns = {x: [b for (i, j, k), b in ids.items() if i - 3 == round(x / dx - 0.5)] for x in stations}
@@ -128,15 +136,28 @@ def test_restrained_shrinking_layer_cracks_when_biaxial_stress_reaches_strength(
     # a thin, wide layer on a fixed base of virtual particles (three layers, three spacings
     # wider on every side): away from its free edges the layer is restrained in x and y
     n, layers, base = 16, 2, 3
-    block(n + 2 * base, n + 2 * base, layers + base, dx, mat, boundary=lambda i, j, k: k < base,
-          skip=lambda i, j, k: k >= base and not (base <= i < base + n and base <= j < base + n))
-    predicted = -3 * mat.tensileStrength * (1 - mat.poisson) / mat.young  # volumetric: E (eps_v/3)/(1-nu) = sigma_t
+    block(
+        n + 2 * base,
+        n + 2 * base,
+        layers + base,
+        dx,
+        mat,
+        boundary=lambda i, j, k: k < base,
+        skip=lambda i, j, k: k >= base and not (base <= i < base + n and base <= j < base + n),
+    )
+    predicted = (
+        -3 * mat.tensileStrength * (1 - mat.poisson) / mat.young
+    )  # volumetric: E (eps_v/3)/(1-nu) = sigma_t
     shrink = w.SphShrinkageEngine(finalShrinkage=2 * predicted, duration=0.1)
     O.engines = hs.engines(damping=0.7, shrinkage=shrink)
     # Interior: more than three spacings from the free edges. (The layer's corners on the
     # rigid base peel off earlier, at about 0.8 of this value, with a near-vertical normal.)
-    interior = [b.state for b in O.bodies if not b.state.isBoundary
-                and all((base + 3) * dx < b.state.refPos[a] < (base + n - 3) * dx for a in (0, 1))]
+    interior = [
+        b.state
+        for b in O.bodies
+        if not b.state.isBoundary
+        and all((base + 3) * dx < b.state.refPos[a] < (base + n - 3) * dx for a in (0, 1))
+    ]
     assert len(interior) >= 100
     first = None
     while O.time < 0.1 and first is None:

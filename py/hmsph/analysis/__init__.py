@@ -47,8 +47,16 @@ __all__ = [
     "load_summary",
 ]
 
-from .maps import (MAX_VOXELS, CrackMaps, crack_maps, cracked_mask, estimate_spacing,
-                   maps_for_sample, side_crack_map, top_crack_map)
+from .maps import (
+    MAX_VOXELS,
+    CrackMaps,
+    crack_maps,
+    cracked_mask,
+    estimate_spacing,
+    maps_for_sample,
+    side_crack_map,
+    top_crack_map,
+)
 from .skeleton import skeleton_graph, skeletonize
 from .measures import TRANSVERSE_RULES, count_clods, crack_measures, summarize, transverse_cracks
 

@@ -50,6 +50,7 @@ def estimate_spacing(positions) -> float:
 
 # ------------------------------------------------------------------------- maps
 
+
 @dataclass(eq=False)
 class CrackMaps:
     """Crack maps at particle resolution. Lengths in metres.
@@ -134,8 +135,18 @@ def _grid_axis(coords, dx, lo=None, hi=None):
     return lo + 0.5 * dx, n
 
 
-def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
-               spacing=None, footprint=None, include=None, top_layers=1) -> CrackMaps:
+def crack_maps(
+    positions,
+    cracked,
+    *,
+    threshold=None,
+    opening=None,
+    value=None,
+    spacing=None,
+    footprint=None,
+    include=None,
+    top_layers=1,
+) -> CrackMaps:
     """Top-surface and side crack maps from particles.
 
     Args:
@@ -173,11 +184,22 @@ def crack_maps(positions, cracked, *, threshold=None, opening=None, value=None,
     top, top_val, top_opn, depth, top_h = _fill_gaps(inside, has, top, top_val, top_opn, depth, top_h)
     side, side_inside, side_frac, side_val = _side_view(occ, crk, val)
     depth_profile = depth.max(axis=1) if shape[1] else np.zeros(shape[0])
-    return CrackMaps(spacing=dx, origin=origin, inside=inside, top=top,
-                     top_value=top_val, top_opening=top_opn, top_height=top_h,
-                     column_depth=depth, side=side, side_inside=side_inside,
-                     side_fraction=side_frac, side_value=side_val,
-                     depth_profile=depth_profile, n_particles=len(pos))
+    return CrackMaps(
+        spacing=dx,
+        origin=origin,
+        inside=inside,
+        top=top,
+        top_value=top_val,
+        top_opening=top_opn,
+        top_height=top_h,
+        column_depth=depth,
+        side=side,
+        side_inside=side_inside,
+        side_fraction=side_frac,
+        side_value=side_val,
+        depth_profile=depth_profile,
+        n_particles=len(pos),
+    )
 
 
 def _particles(positions, cracked, threshold, opening, value, include):
@@ -228,7 +250,8 @@ def _voxel_grid(pos, dx, footprint):
     if nx * ny * nz > MAX_VOXELS:
         raise ValueError(
             f"the voxel grid would be {nx}x{ny}x{nz}; spacing={dx!r} m looks too small "
-            "for these positions (lengths are in metres)")
+            "for these positions (lengths are in metres)"
+        )
     return (x0, y0, z0), (nx, ny, nz)
 
 
@@ -323,9 +346,9 @@ def _side_view(occ, crk, val):
     with np.errstate(invalid="ignore", divide="ignore"):
         side_frac = np.where(side_inside, crk.sum(axis=1) / n_occ, np.nan)
         finite = occ & np.isfinite(val)
-        side_val = np.where(finite.any(axis=1),
-                            np.where(finite, val, 0.0).sum(axis=1) / finite.sum(axis=1),
-                            np.nan)
+        side_val = np.where(
+            finite.any(axis=1), np.where(finite, val, 0.0).sum(axis=1) / finite.sum(axis=1), np.nan
+        )
     return side, side_inside, side_frac, side_val
 
 
@@ -343,8 +366,9 @@ def maps_for_sample(sample, cracked, **kwargs) -> CrackMaps:
         if arr.shape == (n_all,):
             arrays[key] = arr[real]
         elif arr.shape != (n_real,):
-            raise ValueError(f"{key} must have {n_all} (all) or {n_real} (real) entries, "
-                             f"got shape {arr.shape}")
+            raise ValueError(
+                f"{key} must have {n_all} (all) or {n_real} (real) entries, " f"got shape {arr.shape}"
+            )
     kwargs.setdefault("spacing", sample.spacing)
     if sample.kind == "bar":
         kwargs.setdefault("footprint", sample.footprint)

@@ -68,8 +68,7 @@ def _transverse_oriented(top: np.ndarray, axis: int) -> np.ndarray:
 TRANSVERSE_RULES = ("oriented", "components")
 
 
-def transverse_cracks(maps: CrackMaps, *, axis=0, min_span=0.8, rule="oriented",
-                      max_offset=3) -> list:
+def transverse_cracks(maps: CrackMaps, *, axis=0, min_span=0.8, rule="oriented", max_offset=3) -> list:
     """Transverse cracks of a bar whose length lies along image axis ``axis``.
 
     Span: the fraction of the width's pixel rows (rows across the bar that hold inside
@@ -119,8 +118,12 @@ def transverse_cracks(maps: CrackMaps, *, axis=0, min_span=0.8, rule="oriented",
     if rule == "components":
         cracks = _spanning_components(bar)
     else:
-        cracks = [c for lo, hi in _crossing_bands(bar, _groups(_piece_intervals(bar)), max_offset)
-                  for c in _split(bar, lo, hi) if c is not None]
+        cracks = [
+            c
+            for lo, hi in _crossing_bands(bar, _groups(_piece_intervals(bar)), max_offset)
+            for c in _split(bar, lo, hi)
+            if c is not None
+        ]
     return sorted((bar.describe(c) for c in cracks), key=lambda c: c["position"])
 
 
@@ -133,7 +136,7 @@ class _BarView:
         self.maps, self.axis, self.min_span = maps, axis, min_span
         self.rows_total = int(np.count_nonzero(maps.inside.any(axis=axis)))
         self.coords = maps.origin[axis] + maps.spacing * np.arange(maps.top.shape[axis])
-        self.img = np.moveaxis(maps.top, axis, 0)             # [along, across]
+        self.img = np.moveaxis(maps.top, axis, 0)  # [along, across]
         if self.rows_total:
             self.cracked_fraction = self.img.sum(axis=1) / self.rows_total
 
@@ -162,17 +165,17 @@ class _BarView:
         """Step 4: the 8-connected component of the whole top map restricted to the
         columns [lo, hi] with the most rows, if it spans ``min_span`` of the width (a
         boolean image of the map's shape), else None."""
-        blab, bn = components(self.img[lo:hi + 1])
+        blab, bn = components(self.img[lo : hi + 1])
         if bn == 0:
             return None
         rows = np.zeros(bn + 1, dtype=int)
-        for region in regionprops(blab):       # rows across the bar each component has
+        for region in regionprops(blab):  # rows across the bar each component has
             rows[region.label] = np.unique(region.coords[:, 1]).size
         lab = int(np.argmax(rows))
         if rows[lab] / self.rows_total + 1e-12 < self.min_span:
             return None
         comp = np.zeros(self.img.shape, dtype=bool)
-        comp[lo:hi + 1] = blab == lab
+        comp[lo : hi + 1] = blab == lab
         return np.moveaxis(comp, 0, self.axis)
 
 
@@ -192,7 +195,7 @@ def _piece_intervals(bar: _BarView) -> list:
     piece_span = min(0.2, bar.min_span)
     intervals = []
     for region in regionprops(labels):
-        rows = np.unique(region.coords[:, 1 - bar.axis]).size   # rows across the bar it covers
+        rows = np.unique(region.coords[:, 1 - bar.axis]).size  # rows across the bar it covers
         if rows / bar.rows_total + 1e-12 >= piece_span:
             along = region.coords[:, bar.axis]
             intervals.append((int(along.min()), int(along.max())))
@@ -247,20 +250,29 @@ def _split(bar: _BarView, lo: int, hi: int) -> list:
             minimal.append((a, b))
     frac = bar.cracked_fraction
     picked = []
-    for a, b in minimal:                       # sorted by their right end
-        if not picked or (frac[picked[-1][1] + 1:a] + 1e-12 < bar.min_span).any():
+    for a, b in minimal:  # sorted by their right end
+        if not picked or (frac[picked[-1][1] + 1 : a] + 1e-12 < bar.min_span).any():
             picked.append((a, b))
     if len(picked) < 2:
         return [bar.crossing(lo, hi)]
-    cuts = [p[1] + 1 + int(np.argmin(frac[p[1] + 1:q[0]])) for p, q in zip(picked, picked[1:])]
+    cuts = [p[1] + 1 + int(np.argmin(frac[p[1] + 1 : q[0]])) for p, q in zip(picked, picked[1:])]
     edges = [lo - 1] + cuts + [hi + 1]
     return [bar.crossing(x + 1, y - 1) for x, y in zip(edges, edges[1:])]
 
 
 # ------------------------------------------------------------------- measures
 
-def crack_measures(maps: CrackMaps, *, bar_axis="auto", min_span=0.8, spur_length=2,
-                   min_clod_pixels=1, close_gaps=0, transverse_rule="oriented") -> dict:
+
+def crack_measures(
+    maps: CrackMaps,
+    *,
+    bar_axis="auto",
+    min_span=0.8,
+    spur_length=2,
+    min_clod_pixels=1,
+    close_gaps=0,
+    transverse_rule="oriented",
+) -> dict:
     """CIAS-style measures of a :class:`CrackMaps` (definitions in doc/analysis.md).
 
     Args:
@@ -295,11 +307,15 @@ def crack_measures(maps: CrackMaps, *, bar_axis="auto", min_span=0.8, spur_lengt
     axis = _bar_axis(maps.inside, bar_axis)
     out["bar_axis"] = axis
     out.update(_bar_measures(maps, axis, min_span, transverse_rule))
-    out["parameters"] = {"min_span": float(min_span), "transverse_rule": str(transverse_rule),
-                         "spur_length": int(spur_length),
-                         "min_clod_pixels": int(min_clod_pixels),
-                         "close_gaps": int(close_gaps),
-                         "crack_connectivity": 8, "clod_connectivity": 4}
+    out["parameters"] = {
+        "min_span": float(min_span),
+        "transverse_rule": str(transverse_rule),
+        "spur_length": int(spur_length),
+        "min_clod_pixels": int(min_clod_pixels),
+        "close_gaps": int(close_gaps),
+        "crack_connectivity": 8,
+        "clod_connectivity": 4,
+    }
     return out
 
 
@@ -364,9 +380,14 @@ def _bar_measures(maps: CrackMaps, axis, min_span, rule) -> dict:
     """The transverse cracks of a bar along image ``axis`` (all None when ``axis`` is
     None): count, positions, spacings, the bar's length, the cracks."""
     if axis is None:
-        return {"n_transverse_cracks": None, "transverse_crack_positions_m": None,
-                "transverse_spacing_mean_m": None, "transverse_spacing_ends_m": None,
-                "bar_length_m": None, "transverse_cracks": None}
+        return {
+            "n_transverse_cracks": None,
+            "transverse_crack_positions_m": None,
+            "transverse_spacing_mean_m": None,
+            "transverse_spacing_ends_m": None,
+            "bar_length_m": None,
+            "transverse_cracks": None,
+        }
     cracks = transverse_cracks(maps, axis=axis, min_span=min_span, rule=rule)
     cols = np.nonzero(maps.inside.any(axis=1 - axis))[0]
     bar_length = float((cols.max() - cols.min() + 1) * maps.spacing) if len(cols) else 0.0

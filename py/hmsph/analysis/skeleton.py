@@ -18,8 +18,9 @@ def components(image, connectivity: int = 2):
     """Connected components of a boolean image (scikit-image's ``measure.label``):
     ``(labels, n)``, labels 1..n numbered in raster order, 0 outside; connectivity 1
     links 4-neighbours, 2 (default) 8-neighbours."""
-    labels, n = _label(np.asarray(image, dtype=bool), connectivity=connectivity, background=0,
-                       return_num=True)
+    labels, n = _label(
+        np.asarray(image, dtype=bool), connectivity=connectivity, background=0, return_num=True
+    )
     return labels, int(n)
 
 
@@ -73,14 +74,21 @@ def _remove_corners(skel: np.ndarray) -> np.ndarray:
         changed = False
         for pi_, pj_ in ((0, 0), (0, 1), (1, 0), (1, 1)):
             c = p[1:-1, 1:-1]
-            x = [p[1:-1, 2:], p[:-2, 2:], p[:-2, 1:-1], p[:-2, :-2],   # E NE N NW
-                 p[1:-1, :-2], p[2:, :-2], p[2:, 1:-1], p[2:, 2:]]     # W SW S SE
+            x = [
+                p[1:-1, 2:],
+                p[:-2, 2:],
+                p[:-2, 1:-1],
+                p[:-2, :-2],  # E NE N NW
+                p[1:-1, :-2],
+                p[2:, :-2],
+                p[2:, 1:-1],
+                p[2:, 2:],
+            ]  # W SW S SE
             xb = [1 - v for v in x] + [1 - x[0]]
             yokoi = sum(xb[k] - xb[k] * xb[k + 1] * xb[k + 2] for k in (0, 2, 4, 6))
             e, n_, w, s = x[0], x[2], x[4], x[6]
             corner = (n_ & e) | (e & s) | (s & w) | (w & n_)
-            delete = ((c == 1) & (yokoi == 1) & (corner == 1)
-                      & (ii % 2 == pi_) & (jj % 2 == pj_))
+            delete = (c == 1) & (yokoi == 1) & (corner == 1) & (ii % 2 == pi_) & (jj % 2 == pj_)
             if delete.any():
                 c[delete] = 0
                 changed = True
@@ -121,14 +129,15 @@ def skeletonize(image, inside=None) -> np.ndarray:
     ri, rj = 2 * qi[out] - pi, 2 * qj[out] - pj
     ok = (ri >= 0) & (ri < big.shape[0]) & (rj >= 0) & (rj < big.shape[1])
     ok[ok] &= big_in[ri[ok], rj[ok]]
-    src = np.where(ok, big[np.clip(ri, 0, big.shape[0] - 1), np.clip(rj, 0, big.shape[1] - 1)],
-                   big[qi[out], qj[out]])
+    src = np.where(
+        ok, big[np.clip(ri, 0, big.shape[0] - 1), np.clip(rj, 0, big.shape[1] - 1)], big[qi[out], qj[out]]
+    )
     ext = big.copy()
     ext[pi, pj] = src
     skel = _remove_corners(_zhang_suen(ext))
-    _keep_lost_components(skel, ext)           # components that thinning erased
+    _keep_lost_components(skel, ext)  # components that thinning erased
     skel = skel[margin:-margin, margin:-margin] & inside
-    _keep_lost_components(skel, img)           # cracks cut off from their skeleton by the crop
+    _keep_lost_components(skel, img)  # cracks cut off from their skeleton by the crop
     return skel
 
 
@@ -146,8 +155,8 @@ def _keep_lost_components(skel, image) -> None:
             skel[pos] = True
 
 
-_STEPS4 = ((0, 1), (1, 0))           # E, S: each 4-edge once
-_STEPS_DIAG = ((1, 1), (1, -1))      # SE, SW: each diagonal edge once
+_STEPS4 = ((0, 1), (1, 0))  # E, S: each 4-edge once
+_STEPS_DIAG = ((1, 1), (1, -1))  # SE, SW: each diagonal edge once
 
 
 def _skeleton_edges(skel: np.ndarray):
@@ -161,16 +170,16 @@ def _skeleton_edges(skel: np.ndarray):
     A, B, D = [], [], []
     c = p[1:-1, 1:-1]
     for di, dj in _STEPS4 + _STEPS_DIAG:
-        nb = p[1 + di:1 + di + nx, 1 + dj:1 + dj + ny]
+        nb = p[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny]
         e = c & nb
         diag = di != 0 and dj != 0
         if diag:
             # Common 4-neighbours of (i, j) and (i+di, j+dj): (i+di, j) and (i, j+dj).
-            n1 = p[1 + di:1 + di + nx, 1:1 + ny]
-            n2 = p[1:1 + nx, 1 + dj:1 + dj + ny]
+            n1 = p[1 + di : 1 + di + nx, 1 : 1 + ny]
+            n2 = p[1 : 1 + nx, 1 + dj : 1 + dj + ny]
             e &= ~(n1 | n2)
         a = flat[e]
-        b = fp[1 + di:1 + di + nx, 1 + dj:1 + dj + ny][e]
+        b = fp[1 + di : 1 + di + nx, 1 + dj : 1 + dj + ny][e]
         A.append(a)
         B.append(b)
         D.append(np.full(len(a), diag))
@@ -197,8 +206,7 @@ def _graph(skel, inside):
     keep = seg_pix[a] & seg_pix[b]
     m = len(ids)
     if m:
-        g = coo_matrix((np.ones(int(keep.sum())), (local[a[keep]], local[b[keep]])),
-                       shape=(m, m))
+        g = coo_matrix((np.ones(int(keep.sum())), (local[a[keep]], local[b[keep]])), shape=(m, m))
         n_segments, seg_label = connected_components(g, directed=False)
     else:
         n_segments, seg_label = 0, np.zeros(0, dtype=int)
@@ -220,10 +228,17 @@ def _graph(skel, inside):
     outside = np.pad(~inside, 1, constant_values=True)
     near_out = ndimage.binary_dilation(outside, structure=_EIGHT)[1:-1, 1:-1]
     return {
-        "edges": (a, b, diag), "degree": deg, "junction": junction, "end": end,
-        "isolated": isolated, "junction_labels": jlab, "n_junctions": n_junctions,
-        "junction_degree": jdeg[1:], "segment_labels": seg_image,
-        "n_segments": int(n_segments), "boundary_end": end & near_out,
+        "edges": (a, b, diag),
+        "degree": deg,
+        "junction": junction,
+        "end": end,
+        "isolated": isolated,
+        "junction_labels": jlab,
+        "n_junctions": n_junctions,
+        "junction_degree": jdeg[1:],
+        "segment_labels": seg_image,
+        "n_segments": int(n_segments),
+        "boundary_end": end & near_out,
     }
 
 
@@ -297,10 +312,12 @@ def skeleton_graph(skel, inside=None, spacing=1.0, *, image=None, spur_length=0)
     if image is not None:
         edt = ndimage.distance_transform_edt(np.asarray(image, dtype=bool) & inside)
         free = g["end"] & ~g["boundary_end"]
-        tips = float(np.maximum(edt[free] - 1.0, 0.0).sum()
-                     + 2.0 * np.maximum(edt[g["isolated"]] - 1.0, 0.0).sum())
-    length = spacing * (np.count_nonzero(~diag) + math.sqrt(2.0) * np.count_nonzero(diag)
-                        + 0.5 * n_end + 1.0 * n_iso + tips)
+        tips = float(
+            np.maximum(edt[free] - 1.0, 0.0).sum() + 2.0 * np.maximum(edt[g["isolated"]] - 1.0, 0.0).sum()
+        )
+    length = spacing * (
+        np.count_nonzero(~diag) + math.sqrt(2.0) * np.count_nonzero(diag) + 0.5 * n_end + 1.0 * n_iso + tips
+    )
     degrees = {}
     for d in g["junction_degree"].tolist():
         degrees[str(d)] = degrees.get(str(d), 0) + 1

@@ -87,10 +87,15 @@ class Calibration:
         return asdict(self)
 
 
-def calibrate(material=None, spacing: float = DEFAULTS["spacing"], *,
-              modulus: str = DEFAULTS["modulus"], mass_scaling: float = 1.0,
-              timestep_safety: float = DEFAULTS["timestep_safety"],
-              residual_friction_angle_deg: float | None = None) -> Calibration:
+def calibrate(
+    material=None,
+    spacing: float = DEFAULTS["spacing"],
+    *,
+    modulus: str = DEFAULTS["modulus"],
+    mass_scaling: float = 1.0,
+    timestep_safety: float = DEFAULTS["timestep_safety"],
+    residual_friction_angle_deg: float | None = None,
+) -> Calibration:
     """Lattice parameters from a clay's properties and the particle spacing.
 
     The calibration (doc/dem.md section 2):
@@ -120,9 +125,9 @@ def calibrate(material=None, spacing: float = DEFAULTS["spacing"], *,
     """
     if material is None:
         from hmsph import materials
+
         material = materials.werribee_clay(80.0)
-    for key in ("young", "poisson", "tensile_strength", "cohesion", "G_I", "density",
-                "friction_angle_deg"):
+    for key in ("young", "poisson", "tensile_strength", "cohesion", "G_I", "density", "friction_angle_deg"):
         if not hasattr(material, key):
             raise ValueError(f"material must be a hmsph.materials.Material, got {material!r}")
     dx = checks.positive("spacing", spacing, "m")
@@ -130,9 +135,13 @@ def calibrate(material=None, spacing: float = DEFAULTS["spacing"], *,
         raise ValueError(f"modulus must be 'biaxial' or 'young', got {modulus!r}")
     s = checks.in_range("mass_scaling", mass_scaling, 1, math.inf)
     safety = checks.in_range("timestep_safety", timestep_safety, 0, 1, low_open=True, high_open=False)
-    phi_r = checks.in_range("residual_friction_angle_deg",
-                            material.friction_angle_deg if residual_friction_angle_deg is None
-                            else residual_friction_angle_deg, 0, 90, unit="deg")
+    phi_r = checks.in_range(
+        "residual_friction_angle_deg",
+        material.friction_angle_deg if residual_friction_angle_deg is None else residual_friction_angle_deg,
+        0,
+        90,
+        unit="deg",
+    )
 
     E, nu = float(material.young), float(material.poisson)
     sig_t, coh = float(material.tensile_strength), float(material.cohesion)
@@ -145,25 +154,43 @@ def calibrate(material=None, spacing: float = DEFAULTS["spacing"], *,
     area = dx * dx
     fn_max, fs_max = sig_t * area, coh * area
     disc = math.pi * R * R
-    mass = rho * dx ** 3 * s
+    mass = rho * dx**3 * s
     inertia = 0.4 * mass * R * R
     k_t = 2.0 * kn + 4.0 * ks
     k_r = 4.0 * ks * R * R
     dt_crit = math.sqrt(2.0) * math.sqrt(min(mass / k_t, inertia / k_r))
     return Calibration(
-        spacing=dx, radius=R, young=E, poisson=nu, tensile_strength=sig_t,
-        cohesion=coh, G_I=float(material.G_I), density=rho,
+        spacing=dx,
+        radius=R,
+        young=E,
+        poisson=nu,
+        tensile_strength=sig_t,
+        cohesion=coh,
+        G_I=float(material.G_I),
+        density=rho,
         friction_angle_deg=float(material.friction_angle_deg),
-        residual_friction_angle_deg=phi_r, modulus=modulus,
-        lattice_modulus=e_lat, lattice_shear_modulus=g, kn=kn, ks=ks,
-        bond_area=area, bond_tensile_force=fn_max, bond_shear_force=fs_max,
-        jcfpm_young=kn / R, jcfpm_poisson=ks / kn,
-        jcfpm_tensile_strength=fn_max / disc, jcfpm_cohesion=fs_max / disc,
-        jcfpm_density=mass / (4.0 / 3.0 * math.pi * R ** 3),
-        mass_scaling=s, particle_mass=mass,
+        residual_friction_angle_deg=phi_r,
+        modulus=modulus,
+        lattice_modulus=e_lat,
+        lattice_shear_modulus=g,
+        kn=kn,
+        ks=ks,
+        bond_area=area,
+        bond_tensile_force=fn_max,
+        bond_shear_force=fs_max,
+        jcfpm_young=kn / R,
+        jcfpm_poisson=ks / kn,
+        jcfpm_tensile_strength=fn_max / disc,
+        jcfpm_cohesion=fs_max / disc,
+        jcfpm_density=mass / (4.0 / 3.0 * math.pi * R**3),
+        mass_scaling=s,
+        particle_mass=mass,
         break_strain=sig_t / e_lat,
         first_crack_shrinkage=-3.0 * sig_t / e_lat,
-        bond_fracture_energy=sig_t ** 2 * dx / (2.0 * e_lat),
-        matching_spacing=2.0 * e_lat * float(material.G_I) / sig_t ** 2,
-        critical_timestep=dt_crit, timestep_safety=safety, timestep=safety * dt_crit,
-        p_wave_speed=math.sqrt(e_lat / (rho * s)))
+        bond_fracture_energy=sig_t**2 * dx / (2.0 * e_lat),
+        matching_spacing=2.0 * e_lat * float(material.G_I) / sig_t**2,
+        critical_timestep=dt_crit,
+        timestep_safety=safety,
+        timestep=safety * dt_crit,
+        p_wave_speed=math.sqrt(e_lat / (rho * s)),
+    )

@@ -23,6 +23,7 @@ class _Shrinkage:
 
     def __init__(self, scene, shrinkage, duration, t_end, progress, progress_period):
         from yade import O, utils
+
         self.O, self.utils = O, utils
         self.scene, self.shrinkage, self.duration, self.t_end = scene, shrinkage, duration, t_end
         self.t0 = O.time
@@ -47,9 +48,11 @@ class _Shrinkage:
         t = O.time - self.t0
         wall = self.clock.wall_s()
         eta = eta_s(wall, t / self.t_end if self.t_end > 0 else 1.0)
-        return (f"iter {O.iter:7d}  t {t:8.4f}/{self.t_end:.4f} s  shrinkage {self.eps:+.5f}"
-                f"/{self.shrinkage:+.5f}  broken bonds {self.scene.broken_bonds():6d}  "
-                f"wall {wall:7.1f} s  ETA {eta:6.1f} s")
+        return (
+            f"iter {O.iter:7d}  t {t:8.4f}/{self.t_end:.4f} s  shrinkage {self.eps:+.5f}"
+            f"/{self.shrinkage:+.5f}  broken bonds {self.scene.broken_bonds():6d}  "
+            f"wall {wall:7.1f} s  ETA {eta:6.1f} s"
+        )
 
     def check_top(self):
         """Record the shrinkage when a top-layer sphere first lost a bond."""
@@ -97,10 +100,16 @@ class _Shrinkage:
         return nb
 
 
-def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
-           duration: float = DEFAULTS["duration"], *, hold: float = 0.0,
-           every: int = DEFAULTS["shrink_every"], progress=say,
-           progress_period: float = DEFAULTS["progress_period"]) -> dict:
+def shrink(
+    scene: DemScene,
+    shrinkage: float = DEFAULTS["shrinkage"],
+    duration: float = DEFAULTS["duration"],
+    *,
+    hold: float = 0.0,
+    every: int = DEFAULTS["shrink_every"],
+    progress=say,
+    progress_period: float = DEFAULTS["progress_period"],
+) -> dict:
     """Dry the bar: ramp the volumetric shrinkage linearly from 0 to ``shrinkage`` over
     ``duration`` seconds (then hold it ``hold`` seconds), by shrinking the free spheres'
     radii to R0 (1 + eps_v/3) every ``every`` iterations (a PyRunner calling
@@ -156,6 +165,7 @@ def shrink(scene: DemScene, shrinkage: float = DEFAULTS["shrinkage"],
 
 # ---------------------------------------------------------------------- results
 
+
 def crack_state(scene: DemScene) -> dict:
     """Per real sphere (order of ``scene.ids``): ``ref_positions`` (n, 3) [m],
     ``positions`` (current, n x 3), ``broken`` (bonds lost, JCFpmState.nbBrokenBonds),
@@ -174,8 +184,14 @@ def crack_state(scene: DemScene) -> dict:
         broken[k] = st.nbBrokenBonds
         bonds[k] = st.nbInitBonds
         damage[k] = st.damageIndex
-    return {"ref_positions": scene.ref_positions, "positions": pos, "broken": broken,
-            "bonds": bonds, "damage": np.clip(damage, 0.0, 1.0), "cracked": cracked(broken)}
+    return {
+        "ref_positions": scene.ref_positions,
+        "positions": pos,
+        "broken": broken,
+        "bonds": bonds,
+        "damage": np.clip(damage, 0.0, 1.0),
+        "cracked": cracked(broken),
+    }
 
 
 #: The DEM's crack rule, in words (the summary states it).
@@ -194,9 +210,14 @@ def maps_from(ref_positions, broken, damage, spacing: float, footprint):
     damage index (fraction of bonds lost, clipped to [0, 1]) as colour, voxel =
     ``spacing`` [m], the bar's rectangular ``footprint`` (xmin, xmax, ymin, ymax) [m]."""
     from hmsph import analysis
-    return analysis.crack_maps(np.asarray(ref_positions, dtype=float), cracked(broken),
-                               value=np.clip(np.asarray(damage, dtype=float), 0.0, 1.0),
-                               spacing=float(spacing), footprint=tuple(footprint))
+
+    return analysis.crack_maps(
+        np.asarray(ref_positions, dtype=float),
+        cracked(broken),
+        value=np.clip(np.asarray(damage, dtype=float), 0.0, 1.0),
+        spacing=float(spacing),
+        footprint=tuple(footprint),
+    )
 
 
 def crack_maps(scene: DemScene, state: dict | None = None):
@@ -204,12 +225,14 @@ def crack_maps(scene: DemScene, state: dict | None = None):
     (:func:`maps_from`): reference positions of the real spheres, cracked = lost a bond,
     coloured by the damage index, voxel = dx, the bar's rectangular footprint."""
     st = crack_state(scene) if state is None else state
-    return maps_from(st["ref_positions"], st["broken"], st["damage"], scene.layout.spacing,
-                     scene.layout.footprint)
+    return maps_from(
+        st["ref_positions"], st["broken"], st["damage"], scene.layout.spacing, scene.layout.footprint
+    )
 
 
-def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None = None,
-            extra: dict | None = None) -> dict:
+def summary(
+    scene: DemScene, result: dict, measures: dict, *, state: dict | None = None, extra: dict | None = None
+) -> dict:
     """The run's summary in the schema shared with the SPH script
     (:data:`hmsph.framework.summary.SCHEMA`, doc/dem.md): model, sample, particles,
     fixed_particles, interactions, time_steps, dt_s, simulated_time_s, wall_time_s,
@@ -221,31 +244,40 @@ def summary(scene: DemScene, result: dict, measures: dict, *, state: dict | None
     layers = scene.layout.layer
     per_layer = [int(st["cracked"][layers == k].sum()) for k in range(scene.layout.grid[2])]
     out = run_summary.shared(
-        model="DEM", sample=scene.layout.sample_summary(), particles=len(scene.ids),
-        fixed_particles=len(scene.base_ids), interactions=O.interactions.countReal(),
-        time_steps=result["time_steps"], dt_s=result["dt_s"],
-        simulated_time_s=result["simulated_time_s"], wall_time_s=result["wall_time_s"],
-        first_crack_shrinkage=result["first_crack_shrinkage"], final_shrinkage=result["final_shrinkage"])
-    out.update({
-        "broken_bonds": int(result["broken_bonds"]),
-        "measures": measures,
-        "dem": {
-            "law": "JCFpm (Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM)",
-            "bonds_initial": int(scene.n_bonds),
-            "base_bonds": int(scene.n_base_bonds),
-            "tensile_breaks": int(result.get("tensile_breaks", 0)),
-            "shear_breaks": int(result.get("shear_breaks", 0)),
-            "first_crack_time_s": result.get("first_crack_time_s"),
-            "first_top_crack_shrinkage": result.get("first_top_crack_shrinkage"),
-            "crack_rule": CRACK_RULE,
-            "cracked_particles": int(st["cracked"].sum()),
-            "cracked_particles_per_layer": per_layer,
-            "threads": int(O.numThreads),
-            "calibration": scene.calib.as_dict(),
-            "parameters": dict(scene.parameters),
-            "history": result.get("history", []),
-        },
-    })
+        model="DEM",
+        sample=scene.layout.sample_summary(),
+        particles=len(scene.ids),
+        fixed_particles=len(scene.base_ids),
+        interactions=O.interactions.countReal(),
+        time_steps=result["time_steps"],
+        dt_s=result["dt_s"],
+        simulated_time_s=result["simulated_time_s"],
+        wall_time_s=result["wall_time_s"],
+        first_crack_shrinkage=result["first_crack_shrinkage"],
+        final_shrinkage=result["final_shrinkage"],
+    )
+    out.update(
+        {
+            "broken_bonds": int(result["broken_bonds"]),
+            "measures": measures,
+            "dem": {
+                "law": "JCFpm (Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM)",
+                "bonds_initial": int(scene.n_bonds),
+                "base_bonds": int(scene.n_base_bonds),
+                "tensile_breaks": int(result.get("tensile_breaks", 0)),
+                "shear_breaks": int(result.get("shear_breaks", 0)),
+                "first_crack_time_s": result.get("first_crack_time_s"),
+                "first_top_crack_shrinkage": result.get("first_top_crack_shrinkage"),
+                "crack_rule": CRACK_RULE,
+                "cracked_particles": int(st["cracked"].sum()),
+                "cracked_particles_per_layer": per_layer,
+                "threads": int(O.numThreads),
+                "calibration": scene.calib.as_dict(),
+                "parameters": dict(scene.parameters),
+                "history": result.get("history", []),
+            },
+        }
+    )
     if extra:
         out["dem"].update(extra)
     return out

@@ -56,18 +56,30 @@ class BarLayout:
 
     def sample_summary(self) -> dict:
         """The ``sample`` entry of the summary."""
-        return {"kind": "bar", "dims_m": {k: float(v) for k, v in self.dims.items()},
-                "spacing_m": float(self.spacing), "grid": [int(n) for n in self.grid],
-                "footprint_m": [float(v) for v in self.footprint],
-                "n_real": self.n_real, "n_fixed": self.n_fixed,
-                "base": ("one layer of fixed spheres under the bar, bonds unbreakable"
-                         if self.n_fixed else "none"),
-                "free_faces": "sides and top" if self.n_fixed else "all"}
+        return {
+            "kind": "bar",
+            "dims_m": {k: float(v) for k, v in self.dims.items()},
+            "spacing_m": float(self.spacing),
+            "grid": [int(n) for n in self.grid],
+            "footprint_m": [float(v) for v in self.footprint],
+            "n_real": self.n_real,
+            "n_fixed": self.n_fixed,
+            "base": (
+                "one layer of fixed spheres under the bar, bonds unbreakable" if self.n_fixed else "none"
+            ),
+            "free_faces": "sides and top" if self.n_fixed else "all",
+        }
 
 
-def bar_layout(thickness: float = DEFAULTS["thickness"], spacing: float = DEFAULTS["spacing"],
-               *, length: float = DEFAULTS["length"], width: float = DEFAULTS["width"],
-               base: bool = True, max_particles: int = MAX_PARTICLES) -> BarLayout:
+def bar_layout(
+    thickness: float = DEFAULTS["thickness"],
+    spacing: float = DEFAULTS["spacing"],
+    *,
+    length: float = DEFAULTS["length"],
+    width: float = DEFAULTS["width"],
+    base: bool = True,
+    max_particles: int = MAX_PARTICLES,
+) -> BarLayout:
     """The bar L x b x h on the SPH lattice (same real centres, same counts).
 
     Args:
@@ -81,39 +93,52 @@ def bar_layout(thickness: float = DEFAULTS["thickness"], spacing: float = DEFAUL
             parameter).
     """
     from hmsph import samples
+
     h = checks.positive("thickness", thickness, "m")
     dx = checks.positive("spacing", spacing, "m")
     L = checks.positive("length", length, "m")
     b = checks.positive("width", width, "m")
     for name, value in (("thickness", h), ("width", b), ("length", L)):
         if dx > value * (1 + 1e-12):
-            raise ValueError(f"spacing={dx!r} m is larger than {name}={value!r} m: "
-                             f"the bar needs at least one particle across its {name}")
+            raise ValueError(
+                f"spacing={dx!r} m is larger than {name}={value!r} m: "
+                f"the bar needs at least one particle across its {name}"
+            )
     n = samples.grid_count(L, dx) * samples.grid_count(b, dx) * (samples.grid_count(h, dx) + 1)
     if n > max_particles:
-        raise ValueError(f"the bar would have {n:,} spheres, more than max_particles="
-                         f"{max_particles:,}; spacing={dx!r} m: lengths are in metres")
-    s = samples.werribee_bar(length=L, width=b, thickness=h, spacing=dx,
-                             max_particles=max(n, 1) * 10)
+        raise ValueError(
+            f"the bar would have {n:,} spheres, more than max_particles="
+            f"{max_particles:,}; spacing={dx!r} m: lengths are in metres"
+        )
+    s = samples.werribee_bar(length=L, width=b, thickness=h, spacing=dx, max_particles=max(n, 1) * 10)
     real = s.real_positions.copy()
     layer = s.layer[~s.is_virtual].copy()
     bottom = real[layer == 0]
     base_pos = bottom - np.array([0.0, 0.0, dx]) if base else np.zeros((0, 3))
-    return BarLayout(positions=real, base_positions=base_pos, spacing=dx,
-                     dims=dict(s.dims), grid=(s.nx, s.ny, s.nz), footprint=tuple(s.footprint),
-                     layer=layer)
+    return BarLayout(
+        positions=real,
+        base_positions=base_pos,
+        spacing=dx,
+        dims=dict(s.dims),
+        grid=(s.nx, s.ny, s.nz),
+        footprint=tuple(s.footprint),
+        layer=layer,
+    )
 
 
 # ------------------------------------------------------------------------- scene
+
 
 def _yade():
     try:
         import yade  # noqa: F401
         from yade import O, utils, wrapper
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("hmsph.dem needs YADE: run inside `yade`, or import yade first "
-                          "(Debian's /usr/bin/python3 with "
-                          "PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py)") from e
+        raise ImportError(
+            "hmsph.dem needs YADE: run inside `yade`, or import yade first "
+            "(Debian's /usr/bin/python3 with "
+            "PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py)"
+        ) from e
     return O, utils, wrapper
 
 
@@ -166,14 +191,16 @@ def _bond_factors(pairs, scatter, seed):
 
 def _engines(w, damping, threads):
     omp = int(threads) if threads else -1
-    collider = w.InsertionSortCollider([w.Bo1_Sphere_Aabb(aabbEnlargeFactor=1.05, label="demBo1")],
-                                       label="demCollider")
+    collider = w.InsertionSortCollider(
+        [w.Bo1_Sphere_Aabb(aabbEnlargeFactor=1.05, label="demBo1")], label="demCollider"
+    )
     collider.avoidSelfInteractionMask = _AVOID_MASK
     loop = w.InteractionLoop(
         [w.Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=1.05, label="demIg2")],
         [w.Ip2_JCFpmMat_JCFpmMat_JCFpmPhys(cohesiveTresholdIteration=1, label="demIp2")],
         [w.Law2_ScGeom_JCFpmPhys_JointedCohesiveFrictionalPM(label="demLaw")],
-        label="demInteractions")
+        label="demInteractions",
+    )
     loop.ompThreads = omp
     collider.ompThreads = omp
     newton = w.NewtonIntegrator(damping=float(damping), gravity=(0, 0, 0), label="demNewton")
@@ -190,8 +217,9 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
     if threads is not None:
         checks.integer("threads", threads, 1)
     if abs(calib.spacing - layout.spacing) > 1e-12 * layout.spacing:
-        raise ValueError(f"calib.spacing={calib.spacing!r} differs from layout.spacing="
-                         f"{layout.spacing!r}")
+        raise ValueError(
+            f"calib.spacing={calib.spacing!r} differs from layout.spacing=" f"{layout.spacing!r}"
+        )
     if len(O.bodies):
         raise ValueError("the scene is not empty: call O.reset() first")
     ids, base_ids = _spheres(layout, calib)
@@ -200,34 +228,52 @@ def _build(layout, calib, *, scatter, seed, damping, new_contacts, threads):
     O.dt = calib.timestep
     _bonding_step(collider, loop, new_contacts)
     n_bonds, n_base_bonds = _bond_strengths(calib, base_ids, scatter, seed)
-    return DemScene(layout=layout, calib=calib, ids=ids, base_ids=base_ids,
-                    ref_positions=np.asarray(layout.positions, dtype=float).copy(),
-                    n_bonds=n_bonds, n_base_bonds=n_base_bonds,
-                    law=loop.lawDispatcher.functors[0], newton=newton, collider=collider,
-                    interactions=loop,
-                    parameters={"scatter": scatter, "seed": int(seed), "damping": damping,
-                                "new_contacts": bool(new_contacts),
-                                "threads": None if threads is None else int(threads)})
+    return DemScene(
+        layout=layout,
+        calib=calib,
+        ids=ids,
+        base_ids=base_ids,
+        ref_positions=np.asarray(layout.positions, dtype=float).copy(),
+        n_bonds=n_bonds,
+        n_base_bonds=n_base_bonds,
+        law=loop.lawDispatcher.functors[0],
+        newton=newton,
+        collider=collider,
+        interactions=loop,
+        parameters={
+            "scatter": scatter,
+            "seed": int(seed),
+            "damping": damping,
+            "new_contacts": bool(new_contacts),
+            "threads": None if threads is None else int(threads),
+        },
+    )
 
 
 def _spheres(layout, calib):
     """The JCFpmMat of ``calib`` and the spheres of radius dx/2: free ones at
     ``layout.positions``, fixed ones at ``layout.base_positions``. Returns their ids."""
     O, utils, w = _yade()
-    mat = w.JCFpmMat(young=calib.jcfpm_young, poisson=calib.jcfpm_poisson,
-                     frictionAngle=math.radians(calib.friction_angle_deg),
-                     residualFrictionAngle=math.radians(calib.residual_friction_angle_deg),
-                     density=calib.jcfpm_density, tensileStrength=calib.jcfpm_tensile_strength,
-                     cohesion=calib.jcfpm_cohesion, label="clay")
+    mat = w.JCFpmMat(
+        young=calib.jcfpm_young,
+        poisson=calib.jcfpm_poisson,
+        frictionAngle=math.radians(calib.friction_angle_deg),
+        residualFrictionAngle=math.radians(calib.residual_friction_angle_deg),
+        density=calib.jcfpm_density,
+        tensileStrength=calib.jcfpm_tensile_strength,
+        cohesion=calib.jcfpm_cohesion,
+        label="clay",
+    )
     O.materials.append(mat)
     R = calib.radius
     # Group masks: real spheres 1, base spheres 3, collider.avoidSelfInteractionMask 2:
     # real-real and real-base pairs interact, base-base pairs never do.
-    real = [utils.sphere(tuple(map(float, p)), R, material=mat, mask=_REAL_MASK)
-            for p in layout.positions]
+    real = [utils.sphere(tuple(map(float, p)), R, material=mat, mask=_REAL_MASK) for p in layout.positions]
     ids = np.asarray(O.bodies.append(real), dtype=np.int64)
-    base = [utils.sphere(tuple(map(float, p)), R, material=mat, fixed=True, mask=_BASE_MASK)
-            for p in layout.base_positions]
+    base = [
+        utils.sphere(tuple(map(float, p)), R, material=mat, fixed=True, mask=_BASE_MASK)
+        for p in layout.base_positions
+    ]
     base_ids = np.asarray(O.bodies.append(base) if base else [], dtype=np.int64)
     return ids, base_ids
 
@@ -276,9 +322,16 @@ def _bond_strengths(calib, base_ids, scatter, seed):
     return int((~base_bond).sum()), int(base_bond.sum())
 
 
-def build_bar(layout: BarLayout, calib: Calibration, *, scatter: float = DEFAULTS["scatter"],
-              seed: int = DEFAULTS["seed"], damping: float = DEFAULTS["damping"],
-              new_contacts: bool = DEFAULTS["new_contacts"], threads=None) -> DemScene:
+def build_bar(
+    layout: BarLayout,
+    calib: Calibration,
+    *,
+    scatter: float = DEFAULTS["scatter"],
+    seed: int = DEFAULTS["seed"],
+    damping: float = DEFAULTS["damping"],
+    new_contacts: bool = DEFAULTS["new_contacts"],
+    threads=None,
+) -> DemScene:
     """Build the bonded bar in the current (empty) YADE scene and bond it.
 
     Spheres of radius dx/2 at ``layout.positions`` (free) and ``layout.base_positions``
@@ -301,12 +354,20 @@ def build_bar(layout: BarLayout, calib: Calibration, *, scatter: float = DEFAULT
         raise ValueError(f"layout must be a BarLayout (from bar_layout), got {type(layout).__name__}")
     if not isinstance(calib, Calibration):
         raise ValueError(f"calib must be a Calibration (from calibrate), got {type(calib).__name__}")
-    return _build(layout, calib, scatter=scatter, seed=seed, damping=damping,
-                  new_contacts=new_contacts, threads=threads)
+    return _build(
+        layout, calib, scatter=scatter, seed=seed, damping=damping, new_contacts=new_contacts, threads=threads
+    )
 
 
-def build_block(cells, calib: Calibration, *, scatter: float = 0.0, seed: int = 1,
-                damping: float = DEFAULTS["damping"], threads=None) -> DemScene:
+def build_block(
+    cells,
+    calib: Calibration,
+    *,
+    scatter: float = 0.0,
+    seed: int = 1,
+    damping: float = DEFAULTS["damping"],
+    threads=None,
+) -> DemScene:
     """A free bonded block of nx x ny x nz spheres (no base), e.g. for the tension
     test. ``cells`` = (nx, ny, nz), each >= 1."""
     try:
@@ -317,8 +378,9 @@ def build_block(cells, calib: Calibration, *, scatter: float = 0.0, seed: int = 
         raise ValueError(f"cells must be >= 1 each, got {cells!r}")
     dx = calib.spacing
     layout = bar_layout(nz * dx, dx, length=nx * dx, width=ny * dx, base=False)
-    return _build(layout, calib, scatter=scatter, seed=seed, damping=damping,
-                  new_contacts=False, threads=threads)
+    return _build(
+        layout, calib, scatter=scatter, seed=seed, damping=damping, new_contacts=False, threads=threads
+    )
 
 
 def run_with(name: str, callback, n_steps: int, every: int = 1) -> None:

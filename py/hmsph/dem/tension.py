@@ -19,6 +19,7 @@ class _TensionProbe:
 
     def __init__(self, ids, area, velocity, length):
         from yade import O
+
         self.O, self.ids, self.area = O, [int(i) for i in ids], area
         self.velocity, self.length, self.t0 = velocity, length, O.time
         self.peak = 0.0
@@ -34,9 +35,15 @@ class _TensionProbe:
         self.curve.append((strain, sig))
 
 
-def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter: float = 0.0,
-                 seed: int = 1, damping: float = DEFAULTS["damping"],
-                 load_time_factor: float = 100.0) -> dict:
+def tension_test(
+    calib: Calibration | None = None,
+    *,
+    cells=(16, 4, 4),
+    scatter: float = 0.0,
+    seed: int = 1,
+    damping: float = DEFAULTS["damping"],
+    load_time_factor: float = 100.0,
+) -> dict:
     """Direct tension of a bonded block: the check of the strength calibration.
 
     A free block of ``cells`` = (nx, ny, nz) spheres; the spheres of the first
@@ -62,7 +69,7 @@ def tension_test(calib: Calibration | None = None, *, cells=(16, 4, 4), scatter:
     dx = calib.spacing
     x = scene.ref_positions[:, 0]
     length = float(x.max() - x.min())
-    t_break = ltf * (length / calib.p_wave_speed)     # load_time_factor p-wave transits
+    t_break = ltf * (length / calib.p_wave_speed)  # load_time_factor p-wave transits
     v = calib.break_strain * length / t_break
     _grip(scene.ids[x < x.min() + 0.5 * dx], 0.0)
     right = scene.ids[x > x.max() - 0.5 * dx]

@@ -25,5 +25,4 @@ None of them imports YADE when loaded.
 
 __all__ = ["batch", "callbacks", "checks", "child", "memory", "outputs", "progress", "summary", "threads"]
 
-from hmsph.framework import (batch, callbacks, checks, child, memory, outputs, progress, summary,
-                             threads)
+from hmsph.framework import batch, callbacks, checks, child, memory, outputs, progress, summary, threads

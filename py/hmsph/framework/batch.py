@@ -19,6 +19,7 @@ def _tag(name: str) -> str | None:
     there), or None."""
     try:
         from yade import O
+
         return str(O.tags[name]) if name in O.tags.keys() else None
     except Exception:  # noqa: BLE001 - no YADE or no such tag: nothing
         return None

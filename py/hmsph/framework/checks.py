@@ -66,8 +66,16 @@ def integer(name: str, value, minimum: int | None = None) -> int:
     return int(value)
 
 
-def in_range(name: str, value, low: float, high: float, *, low_open: bool = False,
-             high_open: bool = True, unit: str = "") -> float:
+def in_range(
+    name: str,
+    value,
+    low: float,
+    high: float,
+    *,
+    low_open: bool = False,
+    high_open: bool = True,
+    unit: str = "",
+) -> float:
     """A finite number in the interval from ``low`` to ``high``; by default [low, high).
     ``low_open`` / ``high_open`` leave the ends out."""
     v = number(name, value, unit)
@@ -84,6 +92,8 @@ def shrinkage(name: str, value) -> float:
     lo, hi = SHRINKAGE_RANGE
     v = number(name, value)
     if not lo < v < hi:
-        raise ValueError(f"{name} must be a negative volumetric strain in ({lo:g}, {hi:g}) "
-                         f"(-0.05 for 5 % shrinkage), got {value!r}")
+        raise ValueError(
+            f"{name} must be a negative volumetric strain in ({lo:g}, {hi:g}) "
+            f"(-0.05 for 5 % shrinkage), got {value!r}"
+        )
     return v

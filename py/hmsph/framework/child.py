@@ -135,6 +135,7 @@ class ChildRun:
 
 def _stopper(p, finished):
     """Stops the child's process group: SIGTERM, then SIGKILL after 10 s."""
+
     def stop():
         for sig, wait in ((signal.SIGTERM, 10.0), (signal.SIGKILL, 0.0)):
             try:
@@ -143,11 +144,20 @@ def _stopper(p, finished):
                 return
             if finished.wait(wait):
                 return
+
     return stop
 
 
-def run(command, *, on_line=None, log=None, timeout: float | None = None, env: dict | None = None,
-        tail_lines: int = 40, cwd=None) -> ChildRun:
+def run(
+    command,
+    *,
+    on_line=None,
+    log=None,
+    timeout: float | None = None,
+    env: dict | None = None,
+    tail_lines: int = 40,
+    cwd=None,
+) -> ChildRun:
     """Run ``command`` and wait for it.
 
     Its stdout and stderr are merged and read line by line: each line (without its
@@ -163,9 +173,17 @@ def run(command, *, on_line=None, log=None, timeout: float | None = None, env: d
     timed_out, finished = threading.Event(), threading.Event()
     logfile = open(log, "w") if log is not None else None
     try:
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1,
-                             env=child_env() if env is None else env, start_new_session=True,
-                             errors="replace", cwd=cwd)
+        p = subprocess.Popen(
+            cmd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            bufsize=1,
+            env=child_env() if env is None else env,
+            start_new_session=True,
+            errors="replace",
+            cwd=cwd,
+        )
         timer = None
         if timeout:
             stop = _stopper(p, finished)
@@ -173,6 +191,7 @@ def run(command, *, on_line=None, log=None, timeout: float | None = None, env: d
             def on_timeout():
                 timed_out.set()
                 stop()
+
             timer = threading.Timer(float(timeout), on_timeout)
             timer.daemon = True
             timer.start()
@@ -198,7 +217,14 @@ def run(command, *, on_line=None, log=None, timeout: float | None = None, env: d
     finally:
         if logfile is not None:
             logfile.close()
-    return ChildRun(command=cmd, returncode=p.returncode, started=t0, wall_s=time.time() - t0,
-                    cpu_s=usage.ru_utime + usage.ru_stime, peak_memory_mb=memory.rusage_peak_mb(usage),
-                    load_average=[load0, os.getloadavg()[0]], timed_out=timed_out.is_set(),
-                    tail=list(tail))
+    return ChildRun(
+        command=cmd,
+        returncode=p.returncode,
+        started=t0,
+        wall_s=time.time() - t0,
+        cpu_s=usage.ru_utime + usage.ru_stime,
+        peak_memory_mb=memory.rusage_peak_mb(usage),
+        load_average=[load0, os.getloadavg()[0]],
+        timed_out=timed_out.is_set(),
+        tail=list(tail),
+    )

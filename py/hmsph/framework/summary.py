@@ -26,25 +26,36 @@ MODELS = ("SPH", "DEM")
 
 #: The keys every summary has, and the types of their values.
 SCHEMA = {
-    "model": str,                     # "SPH" or "DEM"
-    "sample": dict,                   # kind, dims_m, spacing_m, footprint_m, counts, ...
-    "particles": int,                 # real (free) particles
-    "fixed_particles": int,           # the fixed base
-    "interactions": int,              # real interactions at the end
+    "model": str,  # "SPH" or "DEM"
+    "sample": dict,  # kind, dims_m, spacing_m, footprint_m, counts, ...
+    "particles": int,  # real (free) particles
+    "fixed_particles": int,  # the fixed base
+    "interactions": int,  # real interactions at the end
     "time_steps": int,
-    "dt_s": float,                    # mean time step [s]
-    "simulated_time_s": float,        # [s]
-    "wall_time_s": float,             # wall time of the run loop [s]
-    "peak_memory_mb": float,          # peak resident memory of the run's process [MB]
-    "first_crack_shrinkage": (float, type(None)),   # None: it never cracked
+    "dt_s": float,  # mean time step [s]
+    "simulated_time_s": float,  # [s]
+    "wall_time_s": float,  # wall time of the run loop [s]
+    "peak_memory_mb": float,  # peak resident memory of the run's process [MB]
+    "first_crack_shrinkage": (float, type(None)),  # None: it never cracked
     "final_shrinkage": float,
-    "measures": dict,                 # hmsph.analysis.crack_measures
+    "measures": dict,  # hmsph.analysis.crack_measures
 }
 
 
-def shared(*, model: str, sample: dict, particles: int, fixed_particles: int, interactions: int,
-           time_steps: int, dt_s: float, simulated_time_s: float, wall_time_s: float,
-           first_crack_shrinkage, final_shrinkage: float) -> dict:
+def shared(
+    *,
+    model: str,
+    sample: dict,
+    particles: int,
+    fixed_particles: int,
+    interactions: int,
+    time_steps: int,
+    dt_s: float,
+    simulated_time_s: float,
+    wall_time_s: float,
+    first_crack_shrinkage,
+    final_shrinkage: float,
+) -> dict:
     """The shared keys of a summary, up to ``final_shrinkage`` (the model adds its own
     count, ``measures`` and its details after them), with ``peak_memory_mb`` of this
     process now. Values are made plain ints and floats."""

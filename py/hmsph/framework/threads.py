@@ -65,6 +65,7 @@ def ensure(n: int | None) -> bool:
     if n is None:
         return True
     from yade import O
+
     if int(n) <= O.numThreads:
         return True
     return restart(n)
