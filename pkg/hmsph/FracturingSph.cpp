@@ -7,39 +7,33 @@
 namespace yade {
 
 namespace {
-    [[noreturn]] void invalid(const std::string& cls, const std::string& attr, const std::string& rule, double value)
-    {
-        std::ostringstream s;
-        s.precision(10);
-        s << cls << "." << attr << " must be " << rule << ", got " << value;
-        throw std::invalid_argument(s.str());
-    }
-    void requirePositive(const char* cls, const char* attr, double v)
-    {
-        if (!(std::isfinite(v) && v > 0)) invalid(cls, attr, "positive and finite", v);
-    }
-    void requireNonNegative(const char* cls, const char* attr, double v)
-    {
-        if (!(std::isfinite(v) && v >= 0)) invalid(cls, attr, "non-negative and finite", v);
-    }
+[[noreturn]] void invalid(const std::string& cls, const std::string& attr, const std::string& rule, double value) {
+    std::ostringstream s;
+    s.precision(10);
+    s << cls << "." << attr << " must be " << rule << ", got " << value;
+    throw std::invalid_argument(s.str());
+}
+void requirePositive(const char* cls, const char* attr, double v) {
+    if (!(std::isfinite(v) && v > 0)) invalid(cls, attr, "positive and finite", v);
+}
+void requireNonNegative(const char* cls, const char* attr, double v) {
+    if (!(std::isfinite(v) && v >= 0)) invalid(cls, attr, "non-negative and finite", v);
+}
 } // namespace
 
 // ---------------------------------------------------------------- SphParticle
-void SphParticle::postLoad()
-{
+void SphParticle::postLoad() {
     requirePositive("SphParticle", "spacing", spacing);
     requirePositive("SphParticle", "smoothingLength", smoothingLength);
     if (!(std::isfinite(radius) && radius > 0)) radius = spacing / 2;
 }
 
-void Bo1_SphParticle_Aabb::postLoad()
-{
+void Bo1_SphParticle_Aabb::postLoad() {
     if (!(std::isfinite(aabbEnlargeFactor) && aabbEnlargeFactor >= 1))
         invalid("Bo1_SphParticle_Aabb", "aabbEnlargeFactor", ">= 1 and finite", aabbEnlargeFactor);
 }
 
-void Bo1_SphParticle_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>& bound, const Se3r& se3, const Body*)
-{
+void Bo1_SphParticle_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>& bound, const Se3r& se3, const Body*) {
     if (!bound) bound = shared_ptr<Bound>(new Aabb);
     const Real half = aabbEnlargeFactor * static_cast<const SphParticle&>(*shape).smoothingLength;
     bound->min = se3.position - Vector3r::Constant(half);
@@ -47,8 +41,7 @@ void Bo1_SphParticle_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>&
 }
 
 // ---------------------------------------------------------------- FracturingSphMat
-FracturingSphMat::FracturingSphMat()
-{
+FracturingSphMat::FracturingSphMat() {
     createIndex();
     // Werribee clay at 80 % gravimetric water content (method.md section 5): the
     // empirical laws for E, G_I and sigma_t; a saturated slurry's density.
@@ -65,8 +58,7 @@ FracturingSphMat::FracturingSphMat()
     density = 1000.0 * (1 + water) / (water + 1 / gs);
 }
 
-void FracturingSphMat::postLoad()
-{
+void FracturingSphMat::postLoad() {
     const char* c = "FracturingSphMat";
     requirePositive(c, "young", young);
     if (!(std::isfinite(poisson) && poisson > -1 && poisson < 0.5)) invalid(c, "poisson", "in (-1, 0.5)", poisson);
@@ -88,12 +80,12 @@ void FracturingSphMat::postLoad()
     requireNonNegative(c, "artificialStressEpsilon", artificialStressEpsilon);
     requirePositive(c, "artificialStressExponent", artificialStressExponent);
     if (kernel != "CubicSpline" && kernel != "WendlandC2")
-        throw std::invalid_argument("FracturingSphMat.kernel must be 'CubicSpline' or 'WendlandC2', got '" + kernel + "'");
+        throw std::invalid_argument("FracturingSphMat.kernel must be 'CubicSpline' or 'WendlandC2', got '" + kernel +
+                                    "'");
     parameters().validate(); // the physics core's own check, as a last guard
 }
 
-hmsph::MaterialParameters FracturingSphMat::parameters() const
-{
+hmsph::MaterialParameters FracturingSphMat::parameters() const {
     hmsph::MaterialParameters p;
     p.young_modulus = young;
     p.poisson_ratio = poisson;
@@ -106,37 +98,36 @@ hmsph::MaterialParameters FracturingSphMat::parameters() const
     return p;
 }
 
-hmsph::KernelType FracturingSphMat::kernelType() const
-{
+hmsph::KernelType FracturingSphMat::kernelType() const {
     return kernel == "WendlandC2" ? hmsph::KernelType::WendlandC2 : hmsph::KernelType::CubicSpline;
 }
 
-Real FracturingSphMat::pWaveSpeed() const { return hmsph::p_wave_speed(young, poisson, density); }
+Real FracturingSphMat::pWaveSpeed() const {
+    return hmsph::p_wave_speed(young, poisson, density);
+}
 
-shared_ptr<State> FracturingSphMat::newAssocState() const
-{
+shared_ptr<State> FracturingSphMat::newAssocState() const {
     shared_ptr<FracturingSphState> s(new FracturingSphState);
     s->rho = density;
     return s;
 }
 
-bool FracturingSphMat::stateTypeOk(State* s) const { return dynamic_cast<FracturingSphState*>(s) != nullptr; }
+bool FracturingSphMat::stateTypeOk(State* s) const {
+    return dynamic_cast<FracturingSphState*>(s) != nullptr;
+}
 
 // ---------------------------------------------------------------- FracturingSphState
-bool FracturingSphState::isSevered(int otherId) const
-{
+bool FracturingSphState::isSevered(int otherId) const {
     return !severed.empty() && std::binary_search(severed.begin(), severed.end(), otherId);
 }
 
-Vector3r FracturingSphState::crackTraction() const
-{
+Vector3r FracturingSphState::crackTraction() const {
     if (!crackActive) return Vector3r::Zero();
     const Vector3r t = stress * crackNormal;
     return Vector3r(crackNormal.dot(t), crackTangent1.dot(t), crackTangent2.dot(t));
 }
 
-hmsph::ParticleState FracturingSphState::particleState() const
-{
+hmsph::ParticleState FracturingSphState::particleState() const {
     hmsph::ParticleState p;
     p.stress = stress;
     p.crack.active = crackActive;
@@ -151,8 +142,7 @@ hmsph::ParticleState FracturingSphState::particleState() const
     return p;
 }
 
-void FracturingSphState::setParticleState(const hmsph::ParticleState& p)
-{
+void FracturingSphState::setParticleState(const hmsph::ParticleState& p) {
     stress = p.stress;
     crackActive = p.crack.active;
     crackNormal = p.crack.normal;
@@ -166,20 +156,18 @@ void FracturingSphState::setParticleState(const hmsph::ParticleState& p)
 }
 
 namespace {
-    // The particle's FracturingSphState, or null if it has another State: the stress
-    // engine reports that as an error; functors (inside YADE's OpenMP loop) must not throw.
-    inline const FracturingSphState* sphState(const State& s)
-    {
-        static const int index = FracturingSphState().getClassIndex();
-        return s.getClassIndex() == index ? static_cast<const FracturingSphState*>(&s) : nullptr;
-    }
+// The particle's FracturingSphState, or null if it has another State: the stress
+// engine reports that as an error; functors (inside YADE's OpenMP loop) must not throw.
+inline const FracturingSphState* sphState(const State& s) {
+    static const int index = FracturingSphState().getClassIndex();
+    return s.getClassIndex() == index ? static_cast<const FracturingSphState*>(&s) : nullptr;
+}
 } // namespace
 
 // ---------------------------------------------------------------- Ig2
 bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
                                              const State& st2, const Vector3r& shift2, const bool& force,
-                                             const shared_ptr<Interaction>& I)
-{
+                                             const shared_ptr<Interaction>& I) {
     const auto& p1 = static_cast<const SphParticle&>(*s1);
     const auto& p2 = static_cast<const SphParticle&>(*s2);
     const Vector3r rij = st1.pos - (st2.pos + shift2);
@@ -198,17 +186,15 @@ bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const 
     return true;
 }
 
-bool Ig2_SphParticle_SphParticle_SphGeom::goReverse(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
-                                                    const State& st2, const Vector3r& shift2, const bool& force,
-                                                    const shared_ptr<Interaction>& I)
-{
+bool Ig2_SphParticle_SphParticle_SphGeom::goReverse(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2,
+                                                    const State& st1, const State& st2, const Vector3r& shift2,
+                                                    const bool& force, const shared_ptr<Interaction>& I) {
     return go(s2, s1, st2, st1, -shift2, force, I);
 }
 
 // ---------------------------------------------------------------- Ip2
 void Ip2_FracturingSphMat_FracturingSphMat_SphPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2,
-                                                      const shared_ptr<Interaction>& I)
-{
+                                                       const shared_ptr<Interaction>& I) {
     if (I->phys) return;
     const auto& a = static_cast<const FracturingSphMat&>(*m1);
     const auto& b = static_cast<const FracturingSphMat&>(*m2);
@@ -227,8 +213,7 @@ void Ip2_FracturingSphMat_FracturingSphMat_SphPhys::go(const shared_ptr<Material
 }
 
 // ---------------------------------------------------------------- Law2
-bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I)
-{
+bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) {
     auto& g = static_cast<SphGeom&>(*geom);
     auto& ph = static_cast<SphPhys&>(*phys);
     if (g.severed || g.distance >= g.support) return false; // out of the kernel support, or cut: remove the pair
@@ -248,15 +233,15 @@ bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<
         return true;
     }
     const Real fn = ph.exponent > 0 && ph.kernelAtSpacing > 0
-            ? hmsph::artificial_stress_factor(g.kernelValue, ph.kernelAtSpacing, ph.exponent)
-            : 0.0;
-    const Real viscosity = hmsph::monaghan_viscosity(g.rij, s1->vel - s2->vel, ph.smoothingLength, ph.soundSpeed, ph.soundSpeed,
-                                                     s1->rho, s2->rho, ph.alpha, ph.beta);
+                        ? hmsph::artificial_stress_factor(g.kernelValue, ph.kernelAtSpacing, ph.exponent)
+                        : 0.0;
+    const Real viscosity = hmsph::monaghan_viscosity(g.rij, s1->vel - s2->vel, ph.smoothingLength, ph.soundSpeed,
+                                                     ph.soundSpeed, s1->rho, s2->rho, ph.alpha, ph.beta);
     // The stress part in the corrected form, consistent with the corrected velocity gradient
     // of SphStressEngine (B of the last step; the identity for uncorrected materials).
-    ph.force = hmsph::corrected_pair_force(s1->mass, s2->mass, s1->mass / s1->rho, s2->mass / s2->rho, s1->stress, s2->stress,
-                                           s1->correction, s2->correction, s1->artificialStress, s2->artificialStress, fn,
-                                           viscosity, g.kernelGradient);
+    ph.force = hmsph::corrected_pair_force(s1->mass, s2->mass, s1->mass / s1->rho, s2->mass / s2->rho, s1->stress,
+                                           s2->stress, s1->correction, s2->correction, s1->artificialStress,
+                                           s2->artificialStress, fn, viscosity, g.kernelGradient);
     // SphStressEngine adds +force to particle 1 and -force to particle 2 (summed per particle
     // in a fixed order, so that the result does not depend on the number of threads).
     return true;

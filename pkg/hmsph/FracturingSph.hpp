@@ -22,7 +22,7 @@ namespace yade {
 // ---------------------------------------------------------------------------------
 class SphParticle : public Sphere {
 public:
-    Real spacing = 1e-3;         // initial particle spacing dx [m]
+    Real spacing = 1e-3;           // initial particle spacing dx [m]
     Real smoothingLength = 1.3e-3; // kernel smoothing length h [m]
 
     SphParticle() { createIndex(); }
@@ -30,8 +30,8 @@ public:
                 "An SPH particle of a continuum. It is a Sphere (radius = spacing/2) for YADE's renderer and "
                 "exporters; its kernel reaches 2 smoothingLength. Use hmsph.particle() to make one.")
     HMSPH_INDEXABLE(SphParticle, Sphere)
-    template <class V> static void attributes(V& v)
-    {
+    template <class V>
+    static void attributes(V& v) {
         v(&SphParticle::spacing, "spacing", "Initial particle spacing dx [m]; the particle's volume is dx^3.");
         v(&SphParticle::smoothingLength, "smoothingLength", "Kernel smoothing length h [m]; the kernel support is 2h.");
     }
@@ -48,8 +48,8 @@ public:
     HMSPH_CLASS(Bo1_SphParticle_Aabb, BoundFunctor,
                 "Bounding box of an SphParticle: +/- aabbEnlargeFactor x smoothingLength around it (half the kernel "
                 "support), so that the collider finds every pair within the kernel support.")
-    template <class V> static void attributes(V& v)
-    {
+    template <class V>
+    static void attributes(V& v) {
         v(&Bo1_SphParticle_Aabb::aabbEnlargeFactor, "aabbEnlargeFactor",
           "Factor on the box half-size smoothingLength [-]; >= 1.");
     }
@@ -66,20 +66,20 @@ class FracturingSphState;
 class FracturingSphMat : public FrictMat {
 public:
     // young, poisson, density and frictionAngle (the crack's, radians) come from FrictMat.
-    Real tensileStrength = 742.0;       // sigma_t [Pa]
-    Real cohesion = 742.0;              // C [Pa]
-    Real fractureEnergyI = 0.0241;      // G_I [N/m]
-    Real fractureEnergyII = 0.0241;     // G_II [N/m]
-    Real crackPenalty = 1e3;            // kappa [-]
-    Real effectiveSizeRatio = 2.0;      // H = ratio x smoothing length
-    std::string kernel = "CubicSpline"; // or "WendlandC2"
-    Real smoothingRatio = 1.3;          // h / dx
-    bool kernelCorrection = true;       // Bonet-Lok correction of the velocity gradient
-    Real correctionFloor = 0.25;        // smallest singular value of the moment matrix inverted
-    Real crackCutRadius = 0.75;         // reach of a full fracture's cut across its plane, x spacing
-    Real viscosityAlpha = 1.0;          // Monaghan alpha
-    Real viscosityBeta = 0.0;           // Monaghan beta
-    Real artificialStressEpsilon = 0.3; // Monaghan/Gray epsilon
+    Real tensileStrength = 742.0;         // sigma_t [Pa]
+    Real cohesion = 742.0;                // C [Pa]
+    Real fractureEnergyI = 0.0241;        // G_I [N/m]
+    Real fractureEnergyII = 0.0241;       // G_II [N/m]
+    Real crackPenalty = 1e3;              // kappa [-]
+    Real effectiveSizeRatio = 2.0;        // H = ratio x smoothing length
+    std::string kernel = "CubicSpline";   // or "WendlandC2"
+    Real smoothingRatio = 1.3;            // h / dx
+    bool kernelCorrection = true;         // Bonet-Lok correction of the velocity gradient
+    Real correctionFloor = 0.25;          // smallest singular value of the moment matrix inverted
+    Real crackCutRadius = 0.75;           // reach of a full fracture's cut across its plane, x spacing
+    Real viscosityAlpha = 1.0;            // Monaghan alpha
+    Real viscosityBeta = 0.0;             // Monaghan beta
+    Real artificialStressEpsilon = 0.3;   // Monaghan/Gray epsilon
     Real artificialStressExponent = 2.55; // exponent n of f_ij = W(r)/W(dx)
 
     FracturingSphMat();
@@ -89,19 +89,21 @@ public:
                 "fractureEnergyI/II), and the SPH settings of the particles made of it. Defaults: Werribee clay at "
                 "80 % water content. Bodies made of it need a FracturingSphState (newAssocState gives one).")
     HMSPH_INDEXABLE(FracturingSphMat, FrictMat)
-    template <class V> static void attributes(V& v)
-    {
+    template <class V>
+    static void attributes(V& v) {
         v(&FracturingSphMat::tensileStrength, "tensileStrength", "Tensile strength sigma_t of the crack law [Pa].");
         v(&FracturingSphMat::cohesion, "cohesion", "Cohesion C of the crack law [Pa].");
         v(&FracturingSphMat::fractureEnergyI, "fractureEnergyI", "Mode-I fracture energy G_I [N/m].");
         v(&FracturingSphMat::fractureEnergyII, "fractureEnergyII", "Mode-II fracture energy G_II [N/m].");
-        v(&FracturingSphMat::crackPenalty, "crackPenalty", "Penalty kappa of the crack's elastic stiffness kappa E/H [-].");
+        v(&FracturingSphMat::crackPenalty, "crackPenalty",
+          "Penalty kappa of the crack's elastic stiffness kappa E/H [-].");
         v(&FracturingSphMat::effectiveSizeRatio, "effectiveSizeRatio",
           "Effective size H = V/S of a particle, as a multiple of its smoothing length h [-]. An SPH crack localises in a band "
           "of about one kernel support (2h, some three particles), so H = 2h makes the energy per crack area G_I "
           "(doc/validation.md); use smoothingRatio x effectiveSizeRatio = 1 for H = dx.");
         v(&FracturingSphMat::kernel, "kernel", "SPH kernel: 'CubicSpline' or 'WendlandC2' (both of support 2h).");
-        v(&FracturingSphMat::smoothingRatio, "smoothingRatio", "Smoothing length over particle spacing h/dx [-] (1.2-1.3).");
+        v(&FracturingSphMat::smoothingRatio, "smoothingRatio",
+          "Smoothing length over particle spacing h/dx [-] (1.2-1.3).");
         v(&FracturingSphMat::kernelCorrection, "kernelCorrection",
           "Whether the velocity gradient uses the Bonet-Lok kernel-gradient correction.");
         v(&FracturingSphMat::correctionFloor, "correctionFloor",
@@ -130,51 +132,53 @@ public:
 
 class FracturingSphState : public State {
 public:
-    Matrix3r stress = Matrix3r::Zero();            // Cauchy stress, tension positive [Pa]
-    Matrix3r velGrad = Matrix3r::Zero();           // velocity gradient L [1/s]
-    Matrix3r artificialStress = Matrix3r::Zero();  // R [Pa m^6/kg^2]
-    Matrix3r correction = Matrix3r::Identity();    // Bonet-Lok correction matrix B of the last step [-]
-    Real rho = 0;                                  // current density [kg/m^3]
-    Real effectiveSize = 0;                        // H [m]
-    Real shrinkage = 0;                            // imposed volumetric eigenstrain so far [-]
-    Real shrinkageTarget = 0;                      // imposed volumetric eigenstrain to reach [-]
-    Real finalShrinkage = 0;                       // this particle's final shrinkage (per-particle mode)
-    bool isBoundary = false;                       // virtual boundary particle
+    Matrix3r stress = Matrix3r::Zero();           // Cauchy stress, tension positive [Pa]
+    Matrix3r velGrad = Matrix3r::Zero();          // velocity gradient L [1/s]
+    Matrix3r artificialStress = Matrix3r::Zero(); // R [Pa m^6/kg^2]
+    Matrix3r correction = Matrix3r::Identity();   // Bonet-Lok correction matrix B of the last step [-]
+    Real rho = 0;                                 // current density [kg/m^3]
+    Real effectiveSize = 0;                       // H [m]
+    Real shrinkage = 0;                           // imposed volumetric eigenstrain so far [-]
+    Real shrinkageTarget = 0;                     // imposed volumetric eigenstrain to reach [-]
+    Real finalShrinkage = 0;                      // this particle's final shrinkage (per-particle mode)
+    bool isBoundary = false;                      // virtual boundary particle
     bool crackActive = false;
     Vector3r crackNormal = Vector3r::UnitX();
     Vector3r crackTangent1 = Vector3r::UnitY();
     Vector3r crackTangent2 = Vector3r::UnitZ();
-    Vector3r jump = Vector3r::Zero();              // (u_n, u_s1, u_s2) [m]
-    Vector3r plasticJump = Vector3r::Zero();       // [m]
-    Real accumulatedPlasticJump = 0;               // u^p [m]
-    Real damage = 0;                               // D [-]
+    Vector3r jump = Vector3r::Zero();        // (u_n, u_s1, u_s2) [m]
+    Vector3r plasticJump = Vector3r::Zero(); // [m]
+    Real accumulatedPlasticJump = 0;         // u^p [m]
+    Real damage = 0;                         // D [-]
     int fullFractures = 0;
-    Real maxDamage = 0;                            // largest D this particle reached [-]
-    int crackInitiations = 0;                      // cracks opened in this particle
+    Real maxDamage = 0;                             // largest D this particle reached [-]
+    int crackInitiations = 0;                       // cracks opened in this particle
     Vector3r lastFractureNormal = Vector3r::Zero(); // normal of the last full fracture
-    int joinedSide = 0;                            // side of that crack the particle joined: +1 (+normal), -1, 0 none
-    std::vector<int> severed;                      // ids of neighbours cut off for good
-    int solverFailures = 0;                        // steps whose local solve did not converge
-    Real crackWork = 0;                            // work of the traction on the current crack's jump [J/m^2]
-    Real fractureEnergy = 0;                       // energy dissipated by the cracks closed so far [J/m^2]
-    Real dissipation = 0;                          // energy dissipated by all cracks of the particle [J/m^2]
+    int joinedSide = 0;                             // side of that crack the particle joined: +1 (+normal), -1, 0 none
+    std::vector<int> severed;                       // ids of neighbours cut off for good
+    int solverFailures = 0;                         // steps whose local solve did not converge
+    Real crackWork = 0;                             // work of the traction on the current crack's jump [J/m^2]
+    Real fractureEnergy = 0;                        // energy dissipated by the cracks closed so far [J/m^2]
+    Real dissipation = 0;                           // energy dissipated by all cracks of the particle [J/m^2]
 
     FracturingSphState() { createIndex(); }
     HMSPH_CLASS(FracturingSphState, State,
                 "State of a fracturing SPH particle: its stress, velocity gradient, density, effective size, imposed "
                 "shrinkage and embedded crack.")
     HMSPH_INDEXABLE(FracturingSphState, State)
-    template <class V> static void attributes(V& v)
-    {
+    template <class V>
+    static void attributes(V& v) {
         v(&FracturingSphState::stress, "stress", "Cauchy stress, tension positive [Pa].");
         v(&FracturingSphState::velGrad, "velGrad", "Velocity gradient L = grad v of the last step [1/s].");
-        v(&FracturingSphState::artificialStress, "artificialStress", "Artificial stress R of the momentum equation [Pa m^6/kg^2].");
+        v(&FracturingSphState::artificialStress, "artificialStress",
+          "Artificial stress R of the momentum equation [Pa m^6/kg^2].");
         v(&FracturingSphState::correction, "correction",
           "Kernel-gradient correction matrix B of the last step [-] (identity without correction); used by the velocity "
           "gradient and by the pair forces.");
         v(&FracturingSphState::rho, "rho", "Current density [kg/m^3].");
         v(&FracturingSphState::effectiveSize, "effectiveSize", "Effective size H = V/S of the particle [m].");
-        v(&FracturingSphState::shrinkage, "shrinkage", "Volumetric eigenstrain imposed so far (negative = shrinkage) [-].");
+        v(&FracturingSphState::shrinkage, "shrinkage",
+          "Volumetric eigenstrain imposed so far (negative = shrinkage) [-].");
         v(&FracturingSphState::shrinkageTarget, "shrinkageTarget",
           "Volumetric eigenstrain to be reached at the next stress update (set by SphShrinkageEngine) [-].");
         v(&FracturingSphState::finalShrinkage, "finalShrinkage",
@@ -192,11 +196,14 @@ public:
         v(&FracturingSphState::fullFractures, "fullFractures", "Times the crack reached D = 1 (and was reset).");
         v(&FracturingSphState::maxDamage, "maxDamage", "Largest damage reached, 1 after a full fracture [-].");
         v(&FracturingSphState::crackInitiations, "crackInitiations", "Number of cracks opened in this particle.");
-        v(&FracturingSphState::lastFractureNormal, "lastFractureNormal", "Crack normal of the last full fracture (0 if none).");
+        v(&FracturingSphState::lastFractureNormal, "lastFractureNormal",
+          "Crack normal of the last full fracture (0 if none).");
         v(&FracturingSphState::joinedSide, "joinedSide",
           "Side of its last full fracture the particle joined: +1 the side lastFractureNormal points to, -1 the other, 0 none.");
-        v(&FracturingSphState::severed, "severed", "Ids of neighbours whose interaction was removed for good by a full fracture.");
-        v(&FracturingSphState::solverFailures, "solverFailures", "Steps in which the local traction-continuity solve failed.");
+        v(&FracturingSphState::severed, "severed",
+          "Ids of neighbours whose interaction was removed for good by a full fracture.");
+        v(&FracturingSphState::solverFailures, "solverFailures",
+          "Steps in which the local traction-continuity solve failed.");
         v(&FracturingSphState::crackWork, "crackWork",
           "Work done by the traction on the current crack's jump, integral of t . du [J/m^2].");
         v(&FracturingSphState::fractureEnergy, "fractureEnergy",
@@ -205,10 +212,11 @@ public:
           "Energy dissipated by all the particle's cracks, per unit crack area [J/m^2]: fractureEnergy + crackWork - "
           "the energy still stored in the crack. Times the crack area V/H it gives Joules.");
     }
-    template <class C> static void pyExtras(C& cls)
-    {
+    template <class C>
+    static void pyExtras(C& cls) {
         cls.add_property("volume", &FracturingSphState::volume, "Current volume mass/rho [m^3].");
-        cls.add_property("crackOpening", &FracturingSphState::crackOpening, "Normal opening u_n of the crack, 0 without one [m].");
+        cls.add_property("crackOpening", &FracturingSphState::crackOpening,
+                         "Normal opening u_n of the crack, 0 without one [m].");
         cls.add_property("crackArea", &FracturingSphState::crackArea, "Crack area S = V/H of the particle [m^2].");
         cls.add_property("crackTraction", &FracturingSphState::crackTraction,
                          "Traction on the crack in its frame (normal, shear1, shear2) [Pa]; zero without a crack.");
@@ -241,10 +249,11 @@ public:
     bool severed = false;                       // the pair was cut by a full fracture (Ig2)
 
     SphGeom() { createIndex(); }
-    HMSPH_CLASS(SphGeom, IGeom, "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, updated every step.")
+    HMSPH_CLASS(SphGeom, IGeom,
+                "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, updated every step.")
     HMSPH_INDEXABLE(SphGeom, IGeom)
-    template <class V> static void attributes(V& v)
-    {
+    template <class V>
+    static void attributes(V& v) {
         v(&SphGeom::rij, "rij", "Pair vector x_1 - x_2 [m].", hmsph::reg::ReadOnly);
         v(&SphGeom::distance, "distance", "Distance |x_1 - x_2| [m].", hmsph::reg::ReadOnly);
         v(&SphGeom::kernelValue, "kernelValue", "Kernel value W(r) [1/m^3].", hmsph::reg::ReadOnly);
@@ -267,12 +276,14 @@ public:
     SphPhys() { createIndex(); }
     HMSPH_CLASS(SphPhys, IPhys, "Constants of an SPH pair, and the last pair force.")
     HMSPH_INDEXABLE(SphPhys, IPhys)
-    template <class V> static void attributes(V& v)
-    {
-        v(&SphPhys::smoothingLength, "smoothingLength", "Pair smoothing length (mean of the two) [m].", hmsph::reg::ReadOnly);
+    template <class V>
+    static void attributes(V& v) {
+        v(&SphPhys::smoothingLength, "smoothingLength", "Pair smoothing length (mean of the two) [m].",
+          hmsph::reg::ReadOnly);
         v(&SphPhys::kernel, "kernel", "Kernel of the pair: 0 cubic spline, 1 Wendland C2.", hmsph::reg::ReadOnly);
         v(&SphPhys::soundSpeed, "soundSpeed", "Mean p-wave speed of the pair [m/s].", hmsph::reg::ReadOnly);
-        v(&SphPhys::kernelAtSpacing, "kernelAtSpacing", "W(dx), the artificial stress's reference [1/m^3].", hmsph::reg::ReadOnly);
+        v(&SphPhys::kernelAtSpacing, "kernelAtSpacing", "W(dx), the artificial stress's reference [1/m^3].",
+          hmsph::reg::ReadOnly);
         v(&SphPhys::alpha, "alpha", "Artificial viscosity alpha [-].", hmsph::reg::ReadOnly);
         v(&SphPhys::beta, "beta", "Artificial viscosity beta [-].", hmsph::reg::ReadOnly);
         v(&SphPhys::exponent, "exponent", "Artificial stress exponent n [-].", hmsph::reg::ReadOnly);
@@ -283,25 +294,29 @@ public:
 
 class Ig2_SphParticle_SphParticle_SphGeom : public IGeomFunctor {
 public:
-    HMSPH_CLASS(Ig2_SphParticle_SphParticle_SphGeom, IGeomFunctor,
-                "Creates and updates the SphGeom of two SphParticles within each other's kernel support (2h); pairs cut by a "
-                "full fracture are never created again.")
-    template <class V> static void attributes(V&) {}
+    HMSPH_CLASS(
+        Ig2_SphParticle_SphParticle_SphGeom, IGeomFunctor,
+        "Creates and updates the SphGeom of two SphParticles within each other's kernel support (2h); pairs cut by a "
+        "full fracture are never created again.")
+    template <class V>
+    static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "SphParticle"; }
     std::string get2DFunctorType2() const override { return "SphParticle"; }
     std::string checkOrder() const override { return "SphParticle SphParticle"; }
-    bool go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1, const State& st2, const Vector3r& shift2,
-            const bool& force, const shared_ptr<Interaction>& I) override;
+    bool go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1, const State& st2,
+            const Vector3r& shift2, const bool& force, const shared_ptr<Interaction>& I) override;
     bool goReverse(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1, const State& st2,
                    const Vector3r& shift2, const bool& force, const shared_ptr<Interaction>& I) override;
 };
 
 class Ip2_FracturingSphMat_FracturingSphMat_SphPhys : public IPhysFunctor {
 public:
-    HMSPH_CLASS(Ip2_FracturingSphMat_FracturingSphMat_SphPhys, IPhysFunctor,
-                "Creates the SphPhys of a pair of FracturingSphMat particles: pair smoothing length, sound speed, W(dx) and "
-                "the artificial viscosity and stress constants.")
-    template <class V> static void attributes(V&) {}
+    HMSPH_CLASS(
+        Ip2_FracturingSphMat_FracturingSphMat_SphPhys, IPhysFunctor,
+        "Creates the SphPhys of a pair of FracturingSphMat particles: pair smoothing length, sound speed, W(dx) and "
+        "the artificial viscosity and stress constants.")
+    template <class V>
+    static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "FracturingSphMat"; }
     std::string get2DFunctorType2() const override { return "FracturingSphMat"; }
     void go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I) override;
@@ -309,12 +324,14 @@ public:
 
 class Law2_SphGeom_SphPhys_FracturingSph : public LawFunctor {
 public:
-    HMSPH_CLASS(Law2_SphGeom_SphPhys_FracturingSph, LawFunctor,
-                "SPH momentum equation of a pair: the kernel and its gradient, and the pair force F on particle 1 (stress terms "
-                "in the corrected form, Monaghan artificial viscosity, artificial stress), stored in SphPhys.force; "
-                "SphStressEngine applies F to particle 1 and -F to particle 2 through Scene::forces. Removes the pair when it "
-                "leaves the kernel support or was cut by a fracture.")
-    template <class V> static void attributes(V&) {}
+    HMSPH_CLASS(
+        Law2_SphGeom_SphPhys_FracturingSph, LawFunctor,
+        "SPH momentum equation of a pair: the kernel and its gradient, and the pair force F on particle 1 (stress terms "
+        "in the corrected form, Monaghan artificial viscosity, artificial stress), stored in SphPhys.force; "
+        "SphStressEngine applies F to particle 1 and -F to particle 2 through Scene::forces. Removes the pair when it "
+        "leaves the kernel support or was cut by a fracture.")
+    template <class V>
+    static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "SphGeom"; }
     std::string get2DFunctorType2() const override { return "SphPhys"; }
     bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) override;

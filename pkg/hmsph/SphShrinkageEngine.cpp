@@ -5,28 +5,33 @@
 
 namespace yade {
 
-void SphShrinkageEngine::postLoad()
-{
+void SphShrinkageEngine::postLoad() {
     auto bad = [](const std::string& attr, const std::string& rule, Real v) {
         throw std::invalid_argument("SphShrinkageEngine." + attr + " must be " + rule + ", got " + std::to_string(v));
     };
     if (mode != "uniform" && mode != "linear" && mode != "perParticle")
-        throw std::invalid_argument("SphShrinkageEngine.mode must be 'uniform', 'linear' or 'perParticle', got '" + mode + "'");
+        throw std::invalid_argument("SphShrinkageEngine.mode must be 'uniform', 'linear' or 'perParticle', got '" +
+                                    mode + "'");
     if (!(std::isfinite(duration) && duration > 0)) bad("duration", "positive and finite", duration);
     if (!std::isfinite(startTime)) bad("startTime", "finite", startTime);
-    for (auto [name, value] : {std::pair<const char*, Real> {"finalShrinkage", finalShrinkage}, {"topShrinkage", topShrinkage},
-                               {"bottomShrinkage", bottomShrinkage}, {"zBottom", zBottom}, {"zTop", zTop}})
+    for (auto [name, value] : {std::pair<const char*, Real>{"finalShrinkage", finalShrinkage},
+                               {"topShrinkage", topShrinkage},
+                               {"bottomShrinkage", bottomShrinkage},
+                               {"zBottom", zBottom},
+                               {"zTop", zTop}})
         if (!std::isfinite(value)) bad(name, "finite", value);
-    for (auto [name, value] : {std::pair<const char*, Real> {"finalShrinkage", finalShrinkage}, {"topShrinkage", topShrinkage},
+    for (auto [name, value] : {std::pair<const char*, Real>{"finalShrinkage", finalShrinkage},
+                               {"topShrinkage", topShrinkage},
                                {"bottomShrinkage", bottomShrinkage}})
         if (!(value > -1 && value < 1)) bad(name, "a volumetric strain in (-1, 1)", value);
     if (mode == "linear" && !(zTop > zBottom)) bad("zTop", "above zBottom (" + std::to_string(zBottom) + ")", zTop);
 }
 
-Real SphShrinkageEngine::ramp(Real time) const { return std::clamp((time - startTime) / duration, Real(0), Real(1)); }
+Real SphShrinkageEngine::ramp(Real time) const {
+    return std::clamp((time - startTime) / duration, Real(0), Real(1));
+}
 
-void SphShrinkageEngine::action()
-{
+void SphShrinkageEngine::action() {
     static const int stateIndex = FracturingSphState().getClassIndex();
     progress = ramp(scene->time);
     const bool linear = mode == "linear", perParticle = mode == "perParticle";

@@ -16,23 +16,27 @@ public:
     Real duration = 1;            // ramp duration [s]
     Real progress = 0;            // fraction of the ramp done (read-only)
 
-    HMSPH_CLASS(SphShrinkageEngine, GlobalEngine,
-                "Imposes drying shrinkage on the real SPH particles as a volumetric eigenstrain (negative = shrinkage), ramped "
-                "linearly in time from startTime over duration, then held. mode='uniform': finalShrinkage everywhere; "
-                "'linear': from bottomShrinkage at zBottom to topShrinkage at zTop (particle reference height refPos.z, "
-                "clamped); 'perParticle': each particle's FracturingSphState.finalShrinkage. It sets "
-                "FracturingSphState.shrinkageTarget; SphStressEngine applies it.")
-    template <class V> static void attributes(V& v)
-    {
+    HMSPH_CLASS(
+        SphShrinkageEngine, GlobalEngine,
+        "Imposes drying shrinkage on the real SPH particles as a volumetric eigenstrain (negative = shrinkage), ramped "
+        "linearly in time from startTime over duration, then held. mode='uniform': finalShrinkage everywhere; "
+        "'linear': from bottomShrinkage at zBottom to topShrinkage at zTop (particle reference height refPos.z, "
+        "clamped); 'perParticle': each particle's FracturingSphState.finalShrinkage. It sets "
+        "FracturingSphState.shrinkageTarget; SphStressEngine applies it.")
+    template <class V>
+    static void attributes(V& v) {
         v(&SphShrinkageEngine::mode, "mode", "'uniform', 'linear' (over height) or 'perParticle'.");
         v(&SphShrinkageEngine::finalShrinkage, "finalShrinkage", "Final volumetric shrinkage in 'uniform' mode [-].");
-        v(&SphShrinkageEngine::topShrinkage, "topShrinkage", "Final volumetric shrinkage at zTop in 'linear' mode [-].");
-        v(&SphShrinkageEngine::bottomShrinkage, "bottomShrinkage", "Final volumetric shrinkage at zBottom in 'linear' mode [-].");
+        v(&SphShrinkageEngine::topShrinkage, "topShrinkage",
+          "Final volumetric shrinkage at zTop in 'linear' mode [-].");
+        v(&SphShrinkageEngine::bottomShrinkage, "bottomShrinkage",
+          "Final volumetric shrinkage at zBottom in 'linear' mode [-].");
         v(&SphShrinkageEngine::zBottom, "zBottom", "Height of the bottom layer for 'linear' mode [m].");
         v(&SphShrinkageEngine::zTop, "zTop", "Height of the top layer for 'linear' mode [m].");
         v(&SphShrinkageEngine::startTime, "startTime", "Time at which shrinkage starts [s].");
         v(&SphShrinkageEngine::duration, "duration", "Time over which shrinkage ramps to its final value [s].");
-        v(&SphShrinkageEngine::progress, "progress", "Fraction of the ramp done at the last step [-].", hmsph::reg::ReadOnly);
+        v(&SphShrinkageEngine::progress, "progress", "Fraction of the ramp done at the last step [-].",
+          hmsph::reg::ReadOnly);
     }
     void postLoad();
     void action() override;

@@ -13,21 +13,24 @@
 
 namespace yade {
 
-void SphStressEngine::postLoad()
-{
-    static const char* const fields[] = {"damage", "none", "maxPrincipalStress", "meanStress", "crackOpening", "shrinkage"};
+void SphStressEngine::postLoad() {
+    static const char* const fields[] = {"damage",     "none",         "maxPrincipalStress",
+                                         "meanStress", "crackOpening", "shrinkage"};
     if (std::find(std::begin(fields), std::end(fields), colorBy) == std::end(fields))
-        throw std::invalid_argument("SphStressEngine.colorBy must be 'damage', 'maxPrincipalStress', 'meanStress', "
-                                    "'crackOpening', 'shrinkage' or 'none', got '" + colorBy + "'");
+        throw std::invalid_argument(
+            "SphStressEngine.colorBy must be 'damage', 'maxPrincipalStress', 'meanStress', "
+            "'crackOpening', 'shrinkage' or 'none', got '" +
+            colorBy + "'");
     if (!std::isfinite(colorMin) || !std::isfinite(colorMax) || colorMin > colorMax)
-        throw std::invalid_argument("SphStressEngine.colorMin and colorMax must be finite with colorMin <= colorMax, got "
-                                    + std::to_string(colorMin) + " and " + std::to_string(colorMax));
+        throw std::invalid_argument(
+            "SphStressEngine.colorMin and colorMax must be finite with colorMin <= colorMax, got " +
+            std::to_string(colorMin) + " and " + std::to_string(colorMax));
     if (!(std::isfinite(maxSpeed) && maxSpeed >= 0))
-        throw std::invalid_argument("SphStressEngine.maxSpeed must be >= 0 and finite, got " + std::to_string(maxSpeed));
+        throw std::invalid_argument("SphStressEngine.maxSpeed must be >= 0 and finite, got " +
+                                    std::to_string(maxSpeed));
 }
 
-void SphStressEngine::collectParticles()
-{
+void SphStressEngine::collectParticles() {
     static const int shapeIndex = SphParticle().getClassIndex();
     static const int stateIndex = FracturingSphState().getClassIndex();
     static const int materialIndex = FracturingSphMat().getClassIndex();
@@ -36,21 +39,23 @@ void SphStressEngine::collectParticles()
     for (const shared_ptr<Body>& b : scene->bodies->body) {
         if (!b || !b->shape || b->shape->getClassIndex() != shapeIndex) continue;
         if (!b->material || b->material->getClassIndex() != materialIndex)
-            throw std::runtime_error("SphStressEngine: body #" + std::to_string(b->id) + " is an SphParticle but its material is "
-                                     + (b->material ? b->material->getClassName() : std::string("missing"))
-                                     + "; SPH particles need a FracturingSphMat");
+            throw std::runtime_error("SphStressEngine: body #" + std::to_string(b->id) +
+                                     " is an SphParticle but its material is " +
+                                     (b->material ? b->material->getClassName() : std::string("missing")) +
+                                     "; SPH particles need a FracturingSphMat");
         if (!b->state || b->state->getClassIndex() != stateIndex)
-            throw std::runtime_error("SphStressEngine: body #" + std::to_string(b->id) + " is an SphParticle but its state is "
-                                     + (b->state ? b->state->getClassName() : std::string("missing"))
-                                     + "; it needs a FracturingSphState (create bodies with hmsph.particle() or material.newAssocState())");
+            throw std::runtime_error(
+                "SphStressEngine: body #" + std::to_string(b->id) + " is an SphParticle but its state is " +
+                (b->state ? b->state->getClassName() : std::string("missing")) +
+                "; it needs a FracturingSphState (create bodies with hmsph.particle() or material.newAssocState())");
         particleOf_[b->id] = particles_.size();
-        particles_.push_back({b.get(), static_cast<SphParticle*>(b->shape.get()), static_cast<FracturingSphState*>(b->state.get()),
+        particles_.push_back({b.get(), static_cast<SphParticle*>(b->shape.get()),
+                              static_cast<FracturingSphState*>(b->state.get()),
                               static_cast<const FracturingSphMat*>(b->material.get())});
     }
 }
 
-void SphStressEngine::collectPairs(int threads)
-{
+void SphStressEngine::collectPairs(int threads) {
     static const int geomIndex = SphGeom().getClassIndex();
     const auto& intrs = scene->interactions->linIntrs;
     const long n = particles_.size();
@@ -84,8 +89,9 @@ void SphStressEngine::collectPairs(int threads)
     for (long i : wrongGeom) {
         if (i < 0) continue;
         const Interaction& I = *intrs[i];
-        throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I.id1) + "+#" + std::to_string(I.id2) + " has a "
-                                 + I.geom->getClassName() + " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
+        throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I.id1) + "+#" + std::to_string(I.id2) +
+                                 " has a " + I.geom->getClassName() +
+                                 " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
     }
     std::vector<long> offset(chunks + 1, 0); // pair q of chunk t is pair offset[t] + q of the list
     for (int t = 0; t < chunks; ++t) offset[t + 1] = offset[t] + chunks_[t].size();
@@ -96,7 +102,8 @@ void SphStressEngine::collectPairs(int threads)
     bool same = nPairs == long(lastKeys_.size()) && long(rowStart_.size()) == n + 1;
     for (int t = 0; same && t < chunks; ++t) {
         const auto* keys = lastKeys_.data() + offset[t];
-        for (size_t q = 0; same && q < chunks_[t].size(); ++q) same = chunks_[t][q].k1 == keys[q].first && chunks_[t][q].k2 == keys[q].second;
+        for (size_t q = 0; same && q < chunks_[t].size(); ++q)
+            same = chunks_[t][q].k1 == keys[q].first && chunks_[t][q].k2 == keys[q].second;
     }
     neighbours_.resize(2 * nPairs);
     if (same) {
@@ -134,7 +141,8 @@ void SphStressEngine::collectPairs(int threads)
     slots_.resize(2 * nPairs);
     auto slotOf = [&](int row, int k) {
         const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowStart_[row + 1];
-        return long(std::lower_bound(first, last, Neighbour {k, Vector3r::Zero(), Vector3r::Zero()}) - neighbours_.begin());
+        return long(std::lower_bound(first, last, Neighbour{k, Vector3r::Zero(), Vector3r::Zero()}) -
+                    neighbours_.begin());
     };
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
     for (int t = 0; t < chunks; ++t) {
@@ -148,8 +156,7 @@ void SphStressEngine::collectPairs(int threads)
     }
 }
 
-void SphStressEngine::buildModels()
-{
+void SphStressEngine::buildModels() {
     // Built anew every step: material attributes may have been changed from Python.
     models_.clear();
     for (const Particle& p : particles_) {
@@ -157,53 +164,52 @@ void SphStressEngine::buildModels()
         try {
             models_[p.material] = std::make_shared<const hmsph::FracturingModel>(p.material->parameters());
         } catch (const std::invalid_argument& e) {
-            throw std::runtime_error("SphStressEngine: material of body #" + std::to_string(p.body->id) + " ('" + p.material->label
-                                     + "') is invalid: " + e.what());
+            throw std::runtime_error("SphStressEngine: material of body #" + std::to_string(p.body->id) + " ('" +
+                                     p.material->label + "') is invalid: " + e.what());
         }
     }
 }
 
 namespace {
-    const Vector3r baseColor(0.6, 0.6, 0.6); // virtual particles, whatever the field
-    // The colour scale of the 3D view: blue at 0, red at 1 (clamped).
-    Vector3r scaleColor(Real fraction)
-    {
-        const Real d = std::min<Real>(1, std::max<Real>(0, fraction));
-        return Vector3r(d, 0.25 * (1 - d), 1 - d);
+const Vector3r baseColor(0.6, 0.6, 0.6); // virtual particles, whatever the field
+// The colour scale of the 3D view: blue at 0, red at 1 (clamped).
+Vector3r scaleColor(Real fraction) {
+    const Real d = std::min<Real>(1, std::max<Real>(0, fraction));
+    return Vector3r(d, 0.25 * (1 - d), 1 - d);
+}
+// Blue (intact) to red (damage 1); black once fully fractured; grey for the base.
+Vector3r damageColor(const FracturingSphState& s) {
+    if (s.isBoundary) return baseColor;
+    if (s.fullFractures > 0 && !s.crackActive) return Vector3r(0.05, 0.05, 0.05);
+    return scaleColor(s.crackActive ? std::max<Real>(s.damage, 0.05) : 0);
+}
+bool finite(const Matrix3r& m) {
+    return m.allFinite();
+}
+// Inserts id into the sorted list if it is not there yet; true if inserted.
+bool insertSorted(std::vector<int>& list, int id) {
+    auto at = std::lower_bound(list.begin(), list.end(), id);
+    if (at != list.end() && *at == id) return false;
+    list.insert(at, id);
+    return true;
+}
+bool finite(const Vector3r& v) {
+    return v.allFinite();
+}
+// The value of a colorBy field for a particle.
+Real fieldValue(const std::string& field, const FracturingSphState& s) {
+    if (field == "maxPrincipalStress") {
+        const Eigen::SelfAdjointEigenSolver<Matrix3r> eig(s.stress, Eigen::EigenvaluesOnly);
+        return eig.eigenvalues().maxCoeff();
     }
-    // Blue (intact) to red (damage 1); black once fully fractured; grey for the base.
-    Vector3r damageColor(const FracturingSphState& s)
-    {
-        if (s.isBoundary) return baseColor;
-        if (s.fullFractures > 0 && !s.crackActive) return Vector3r(0.05, 0.05, 0.05);
-        return scaleColor(s.crackActive ? std::max<Real>(s.damage, 0.05) : 0);
-    }
-    bool finite(const Matrix3r& m) { return m.allFinite(); }
-    // Inserts id into the sorted list if it is not there yet; true if inserted.
-    bool insertSorted(std::vector<int>& list, int id)
-    {
-        auto at = std::lower_bound(list.begin(), list.end(), id);
-        if (at != list.end() && *at == id) return false;
-        list.insert(at, id);
-        return true;
-    }
-    bool finite(const Vector3r& v) { return v.allFinite(); }
-    // The value of a colorBy field for a particle.
-    Real fieldValue(const std::string& field, const FracturingSphState& s)
-    {
-        if (field == "maxPrincipalStress") {
-            const Eigen::SelfAdjointEigenSolver<Matrix3r> eig(s.stress, Eigen::EigenvaluesOnly);
-            return eig.eigenvalues().maxCoeff();
-        }
-        if (field == "meanStress") return s.stress.trace() / 3;
-        if (field == "crackOpening") return s.crackOpening();
-        return s.shrinkage; // "shrinkage"
-    }
+    if (field == "meanStress") return s.stress.trace() / 3;
+    if (field == "crackOpening") return s.crackOpening();
+    return s.shrinkage; // "shrinkage"
+}
 
 } // namespace
 
-void SphStressEngine::action()
-{
+void SphStressEngine::action() {
     if (scene->isPeriodic) throw std::runtime_error("SphStressEngine: periodic cells are not supported by hmsph");
     collectParticles();
     buildModels();
@@ -244,8 +250,9 @@ void SphStressEngine::action()
         for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += neighbours_[e].force;
         scene->forces.addForce(p.body->id, force); // one contribution per particle: exact whatever the threads
         // L = sum_j V_j v_ji (x) (B g_j) = (sum_j V_j v_ji (x) g_j) B^T
-        si.correction = p.material->kernelCorrection ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
-                                                     : Matrix3r(Matrix3r::Identity());
+        si.correction = p.material->kernelCorrection
+                            ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
+                            : Matrix3r(Matrix3r::Identity());
         si.velGrad = sum * si.correction.transpose();
     }
 
@@ -253,7 +260,7 @@ void SphStressEngine::action()
     // own state (and reads the neighbours' velocities and positions, unchanged here).
     long cracked = 0, active = 0, fully = 0, initiations = 0, fractures = 0, severedNow = 0, failures = 0;
     Real dmax = 0;
-    std::atomic<long> badBody {std::numeric_limits<long>::max()};
+    std::atomic<long> badBody{std::numeric_limits<long>::max()};
     const bool colour = colorBy == "damage";
     std::vector<std::vector<std::pair<int, int>>> cutsPerThread(threads);
 #pragma omp parallel for schedule(guided) num_threads(threads) \
@@ -269,15 +276,15 @@ void SphStressEngine::action()
         s.effectiveSize = p.material->effectiveSizeRatio * p.shape->smoothingLength;
         if (s.isBoundary) {
             // fixed, elastic, never cracks, takes no shrinkage
-            s.stress = hmsph::rotate_tensor(hmsph::incremental_rotation(spin * dt), s.stress)
-                    + model.elasticity().stress(rate * dt);
+            s.stress = hmsph::rotate_tensor(hmsph::incremental_rotation(spin * dt), s.stress) +
+                       model.elasticity().stress(rate * dt);
         } else {
             const Real dShrink = s.shrinkageTarget - s.shrinkage;
             s.shrinkage = s.shrinkageTarget;
             const Vector3r t0 = s.crackTraction(), u0 = s.crackActive ? Vector3r(s.jump) : Vector3r(Vector3r::Zero());
             hmsph::ParticleState ps = s.particleState();
-            const hmsph::UpdateResult r
-                    = model.update(s.effectiveSize, hmsph::mechanical_strain_increment(rate * dt, dShrink), spin * dt, ps);
+            const hmsph::UpdateResult r =
+                model.update(s.effectiveSize, hmsph::mechanical_strain_increment(rate * dt, dShrink), spin * dt, ps);
             s.setParticleState(ps);
             // Energy of the crack, per unit crack area: work of the traction on the jump
             // (trapezoidal rule), less what the crack still stores, 1/2 t.(u - u_p).
@@ -288,8 +295,9 @@ void SphStressEngine::action()
             } else if (s.crackActive) {
                 s.crackWork += 0.5 * (t0 + s.crackTraction()).dot(s.jump - u0);
             }
-            s.dissipation = s.fractureEnergy
-                    + (s.crackActive ? s.crackWork - 0.5 * s.crackTraction().dot(s.jump - s.plasticJump) : Real(0));
+            s.dissipation =
+                s.fractureEnergy +
+                (s.crackActive ? s.crackWork - 0.5 * s.crackTraction().dot(s.jump - s.plasticJump) : Real(0));
             if (!r.converged) {
                 ++s.solverFailures;
                 ++failures;
@@ -317,7 +325,8 @@ void SphStressEngine::action()
                     // a neighbour on the far side; or one that broke along the same crack and
                     // joined the other side (else the two halves stay tied in the crack plane)
                     const bool farSide = hmsph::severs_interaction(q.state->pos - s.pos, r.fracture_normal, side);
-                    const bool otherHalf = q.state->joinedSide != 0 && q.state->joinedSide * q.state->lastFractureNormal.dot(joined) < -0.5;
+                    const bool otherHalf = q.state->joinedSide != 0 &&
+                                           q.state->joinedSide * q.state->lastFractureNormal.dot(joined) < -0.5;
                     if ((farSide || otherHalf) && insertSorted(s.severed, q.body->id)) ++severedNow;
                 }
                 // The crack plane also cuts the pairs of neighbours on its two sides whose
@@ -334,7 +343,8 @@ void SphStressEngine::action()
                         const Particle& qb = particles_[neighbours_[b].k];
                         const Vector3r xb = qb.state->pos - s.pos;
                         if (hmsph::neighbour_side(xb, r.fracture_normal) != -sideA) continue;
-                        if ((xb - xa).norm() >= qa.shape->smoothingLength + qb.shape->smoothingLength) continue; // not a pair
+                        if ((xb - xa).norm() >= qa.shape->smoothingLength + qb.shape->smoothingLength)
+                            continue; // not a pair
                         const Real da = xa.dot(r.fracture_normal), db = xb.dot(r.fracture_normal);
                         const Vector3r crossing = xa + (da / (da - db)) * (xb - xa); // on the plane
                         if (crossing.norm() < reach) cuts.emplace_back(qa.body->id, qb.body->id);
@@ -346,10 +356,12 @@ void SphStressEngine::action()
             if (s.fullFractures > 0) ++fully;
             dmax = std::max(dmax, s.damage);
         }
-        s.artificialStress = p.material->artificialStressEpsilon > 0
+        s.artificialStress =
+            p.material->artificialStressEpsilon > 0
                 ? Matrix3r(hmsph::artificial_stress(s.stress, s.rho, p.material->artificialStressEpsilon))
                 : Matrix3r(Matrix3r::Zero());
-        if (!finite(s.stress) || !finite(s.vel) || !finite(s.pos) || !std::isfinite(s.rho) || s.vel.norm() > speedLimit) {
+        if (!finite(s.stress) || !finite(s.vel) || !finite(s.pos) || !std::isfinite(s.rho) ||
+            s.vel.norm() > speedLimit) {
             long id = p.body->id, seen = badBody.load();
             while (id < seen && !badBody.compare_exchange_weak(seen, id)) {}
         }
@@ -378,16 +390,18 @@ void SphStressEngine::action()
         const auto& s = static_cast<const FracturingSphState&>(*b.state);
         std::ostringstream m;
         m << "SphStressEngine: the run is unstable at iteration " << iter << ", body #" << b.id << ": ";
-        if (!finite(s.stress) || !std::isfinite(s.rho)) m << "its stress or density is not finite";
-        else if (!finite(s.vel) || !finite(s.pos)) m << "its velocity or position is not finite";
-        else m << "its speed " << s.vel.norm() << " m/s exceeds maxSpeed " << speedLimit << " m/s";
+        if (!finite(s.stress) || !std::isfinite(s.rho))
+            m << "its stress or density is not finite";
+        else if (!finite(s.vel) || !finite(s.pos))
+            m << "its velocity or position is not finite";
+        else
+            m << "its speed " << s.vel.norm() << " m/s exceeds maxSpeed " << speedLimit << " m/s";
         m << " (time step " << dt << " s too large? use SphTimeStepper). The simulation was stopped.";
         throw std::runtime_error(m.str());
     }
 }
 
-void SphStressEngine::colourByField(int threads)
-{
+void SphStressEngine::colourByField(int threads) {
     const long n = particles_.size();
     std::vector<Real> value(n, 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -406,7 +420,8 @@ void SphStressEngine::colourByField(int threads)
     }
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
-        p.shape->color = p.state->isBoundary ? baseColor : scaleColor(hi > lo ? (value[k] - lo) / (hi - lo) : Real(0.5));
+        p.shape->color =
+            p.state->isBoundary ? baseColor : scaleColor(hi > lo ? (value[k] - lo) / (hi - lo) : Real(0.5));
     }
 }
 

@@ -11,26 +11,27 @@ namespace yade {
 
 class SphStressEngine : public GlobalEngine {
 public:
-    std::string colorBy = "damage"; // how the 3D view colours particles
+    std::string colorBy = "damage";  // how the 3D view colours particles
     Real colorMin = 0, colorMax = 0; // range of the coloured field; equal: the range of this step
-    Real maxSpeed = 0;              // stop above this particle speed [m/s]; 0: 10 x the largest p-wave speed
+    Real maxSpeed = 0;               // stop above this particle speed [m/s]; 0: 10 x the largest p-wave speed
     // statistics of the last step (read-only)
     long nParticles = 0, nCracked = 0, nActiveCracks = 0, nFullyFractured = 0;
     long nInitiations = 0, nFullFractures = 0, nSevered = 0, nSolverFailures = 0; // cumulative
     Real maxDamage = 0;
 
-    HMSPH_CLASS(SphStressEngine, GlobalEngine,
-                "Advances every SPH particle (SphParticle + FracturingSphMat + FracturingSphState) by one step: velocity "
-                "gradient from its SphGeom pairs (Bonet-Lok corrected if the material says so), density (continuity), "
-                "Jaumann stress update with the embedded crack (initiation, growth, full fracture, which cuts the pairs "
-                "across the crack for good), shrinkage eigenstrain, artificial stress. Runs in parallel (OpenMP) without "
-                "data races. Put it after InteractionLoop and before NewtonIntegrator. Stops the run with a message naming "
-                "the body and iteration if a stress, velocity or position stops being finite or a speed exceeds maxSpeed. "
-                "It also applies the pair forces of Law2_SphGeom_SphPhys_FracturingSph (through Scene::forces): each "
-                "particle's are summed in the order of its neighbours' ids and added once, so that the result does not "
-                "depend on the number of threads.")
-    template <class V> static void attributes(V& v)
-    {
+    HMSPH_CLASS(
+        SphStressEngine, GlobalEngine,
+        "Advances every SPH particle (SphParticle + FracturingSphMat + FracturingSphState) by one step: velocity "
+        "gradient from its SphGeom pairs (Bonet-Lok corrected if the material says so), density (continuity), "
+        "Jaumann stress update with the embedded crack (initiation, growth, full fracture, which cuts the pairs "
+        "across the crack for good), shrinkage eigenstrain, artificial stress. Runs in parallel (OpenMP) without "
+        "data races. Put it after InteractionLoop and before NewtonIntegrator. Stops the run with a message naming "
+        "the body and iteration if a stress, velocity or position stops being finite or a speed exceeds maxSpeed. "
+        "It also applies the pair forces of Law2_SphGeom_SphPhys_FracturingSph (through Scene::forces): each "
+        "particle's are summed in the order of its neighbours' ids and added once, so that the result does not "
+        "depend on the number of threads.")
+    template <class V>
+    static void attributes(V& v) {
         v(&SphStressEngine::colorBy, "colorBy",
           "Colour of the particles in the 3D view: 'damage' (blue intact to red, black fully fractured); a field, "
           "blue at colorMin to red at colorMax: 'maxPrincipalStress' [Pa], 'meanStress' [Pa], 'crackOpening' [m], "
@@ -43,15 +44,21 @@ public:
           "Speed above which the run is stopped as unstable [m/s]; 0: 10 x the largest p-wave speed of the materials.");
         using hmsph::reg::NoSave;
         using hmsph::reg::ReadOnly;
-        v(&SphStressEngine::nParticles, "nParticles", "SPH particles (real and virtual) at the last step.", ReadOnly | NoSave);
-        v(&SphStressEngine::nCracked, "nCracked", "Real particles that hold or held a crack (maxDamage > 0) at the last step.", ReadOnly | NoSave);
-        v(&SphStressEngine::nActiveCracks, "nActiveCracks", "Particles holding an active crack at the last step.", ReadOnly | NoSave);
-        v(&SphStressEngine::nFullyFractured, "nFullyFractured", "Particles fully fractured at least once.", ReadOnly | NoSave);
+        v(&SphStressEngine::nParticles, "nParticles", "SPH particles (real and virtual) at the last step.",
+          ReadOnly | NoSave);
+        v(&SphStressEngine::nCracked, "nCracked",
+          "Real particles that hold or held a crack (maxDamage > 0) at the last step.", ReadOnly | NoSave);
+        v(&SphStressEngine::nActiveCracks, "nActiveCracks", "Particles holding an active crack at the last step.",
+          ReadOnly | NoSave);
+        v(&SphStressEngine::nFullyFractured, "nFullyFractured", "Particles fully fractured at least once.",
+          ReadOnly | NoSave);
         v(&SphStressEngine::nInitiations, "nInitiations", "Cracks opened so far.", ReadOnly);
         v(&SphStressEngine::nFullFractures, "nFullFractures", "Full fractures so far.", ReadOnly);
         v(&SphStressEngine::nSevered, "nSevered", "Pairs cut for good so far.", ReadOnly);
-        v(&SphStressEngine::nSolverFailures, "nSolverFailures", "Particle updates whose local solve failed so far.", ReadOnly);
-        v(&SphStressEngine::maxDamage, "maxDamage", "Largest damage of any particle at the last step [-].", ReadOnly | NoSave);
+        v(&SphStressEngine::nSolverFailures, "nSolverFailures", "Particle updates whose local solve failed so far.",
+          ReadOnly);
+        v(&SphStressEngine::maxDamage, "maxDamage", "Largest damage of any particle at the last step [-].",
+          ReadOnly | NoSave);
     }
     void postLoad();
     void action() override;

@@ -5,16 +5,15 @@
 
 namespace yade {
 
-void SphTimeStepper::postLoad()
-{
+void SphTimeStepper::postLoad() {
     if (!(std::isfinite(courant) && courant > 0 && courant <= 1))
         throw std::invalid_argument("SphTimeStepper.courant must be in (0, 1], got " + std::to_string(courant));
     if (period < 1) throw std::invalid_argument("SphTimeStepper.period must be >= 1, got " + std::to_string(period));
-    if (!(std::isfinite(dtMax) && dtMax >= 0)) throw std::invalid_argument("SphTimeStepper.dtMax must be >= 0, got " + std::to_string(dtMax));
+    if (!(std::isfinite(dtMax) && dtMax >= 0))
+        throw std::invalid_argument("SphTimeStepper.dtMax must be >= 0, got " + std::to_string(dtMax));
 }
 
-Real SphTimeStepper::stableDt() const
-{
+Real SphTimeStepper::stableDt() const {
     static const int shapeIndex = SphParticle().getClassIndex();
     static const int materialIndex = FracturingSphMat().getClassIndex();
     static const int stateIndex = FracturingSphState().getClassIndex();
@@ -43,8 +42,7 @@ Real SphTimeStepper::stableDt() const
     return dt;
 }
 
-void SphTimeStepper::action()
-{
+void SphTimeStepper::action() {
     if (scene->iter % period != 0 && computedDt > 0) return;
     Real dt = stableDt();
     if (!(dt > 0)) return;

@@ -16,8 +16,8 @@ public:
                 "Sets O.dt = courant x min_i h_i / (c_p,i + |v|max) over the SPH particles every `period` iterations "
                 "(c_p the p-wave speed of the particle's material at its current density, h its smoothing length). "
                 "Works with NewtonIntegrator's local damping for quasi-static runs.")
-    template <class V> static void attributes(V& v)
-    {
+    template <class V>
+    static void attributes(V& v) {
         v(&SphTimeStepper::courant, "courant", "CFL number C in dt = C h / (c_p + |v|max) [-], in (0, 1].");
         v(&SphTimeStepper::period, "period", "Iterations between two updates of the time step (>= 1).");
         v(&SphTimeStepper::dtMax, "dtMax", "Largest time step allowed [s]; 0 for no bound.");
@@ -27,12 +27,15 @@ public:
     void action() override;
     // The CFL time step of the scene's SPH particles now (0 if there are none).
     Real stableDt() const;
-    template <class C> static void pyExtras(C& cls)
-    {
-        cls.def("stableDt", +[](SphTimeStepper& t) {
-            t.scene = Omega::instance().getScene().get();
-            return t.stableDt();
-        }, "The CFL time step of the current scene's SPH particles [s].");
+    template <class C>
+    static void pyExtras(C& cls) {
+        cls.def(
+            "stableDt",
+            +[](SphTimeStepper& t) {
+                t.scene = Omega::instance().getScene().get();
+                return t.stableDt();
+            },
+            "The CFL time step of the current scene's SPH particles [s].");
     }
 };
 

@@ -17,39 +17,35 @@
 
 namespace yade {
 
-void SphVtkRecorder::postLoad()
-{
+void SphVtkRecorder::postLoad() {
     if (fileName.empty()) throw std::invalid_argument("SphVtkRecorder.fileName must not be empty");
-    if (iterPeriod < 0) throw std::invalid_argument("SphVtkRecorder.iterPeriod must be >= 0, got " + std::to_string(iterPeriod));
+    if (iterPeriod < 0)
+        throw std::invalid_argument("SphVtkRecorder.iterPeriod must be >= 0, got " + std::to_string(iterPeriod));
     if (!(std::isfinite(virtPeriod) && virtPeriod >= 0))
         throw std::invalid_argument("SphVtkRecorder.virtPeriod must be >= 0, got " + std::to_string(virtPeriod));
 }
 
-void SphVtkRecorder::action()
-{
+void SphVtkRecorder::action() {
     const bool byIter = iterPeriod > 0 && scene->iter % iterPeriod == 0;
     const bool byTime = virtPeriod > 0 && (lastTime < 0 || scene->time - lastTime >= virtPeriod);
     if (byIter || byTime) write();
 }
 
 namespace {
-    vtkNew<vtkDoubleArray> array(const char* name, int components)
-    {
-        vtkNew<vtkDoubleArray> a;
-        a->SetName(name);
-        a->SetNumberOfComponents(components);
-        return a;
-    }
-    vtkNew<vtkIntArray> intArray(const char* name)
-    {
-        vtkNew<vtkIntArray> a;
-        a->SetName(name);
-        return a;
-    }
+vtkNew<vtkDoubleArray> array(const char* name, int components) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    return a;
+}
+vtkNew<vtkIntArray> intArray(const char* name) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(name);
+    return a;
+}
 } // namespace
 
-std::string SphVtkRecorder::write()
-{
+std::string SphVtkRecorder::write() {
     static const int shapeIndex = SphParticle().getClassIndex();
     static const int stateIndex = FracturingSphState().getClassIndex();
     std::ostringstream name;
@@ -58,7 +54,9 @@ std::string SphVtkRecorder::write()
     if (path.has_parent_path()) {
         std::error_code ec;
         std::filesystem::create_directories(path.parent_path(), ec);
-        if (ec) throw std::runtime_error("SphVtkRecorder: cannot create the directory of fileName '" + fileName + "': " + ec.message());
+        if (ec)
+            throw std::runtime_error("SphVtkRecorder: cannot create the directory of fileName '" + fileName +
+                                     "': " + ec.message());
     }
 
     vtkNew<vtkPoints> points;
@@ -72,7 +70,8 @@ std::string SphVtkRecorder::write()
     auto normal = array("crackNormal", 3), lastNormal = array("lastFractureNormal", 3), jump = array("jump", 3),
          velocity = array("velocity", 3), displacement = array("displacement", 3), stress = array("stress", 9);
     for (const shared_ptr<Body>& b : scene->bodies->body) {
-        if (!b || !b->shape || b->shape->getClassIndex() != shapeIndex || !b->state || b->state->getClassIndex() != stateIndex)
+        if (!b || !b->shape || b->shape->getClassIndex() != shapeIndex || !b->state ||
+            b->state->getClassIndex() != stateIndex)
             continue;
         const auto& s = static_cast<const FracturingSphState&>(*b->state);
         if (s.isBoundary && !boundary) continue;
@@ -107,13 +106,14 @@ std::string SphVtkRecorder::write()
     grid->SetPoints(points);
     grid->SetCells(VTK_VERTEX, cells);
     vtkPointData* pd = grid->GetPointData();
-    for (vtkDataArray* a : {(vtkDataArray*)id.Get(), (vtkDataArray*)isBoundary.Get(), (vtkDataArray*)fullFractures.Get(),
-                            (vtkDataArray*)crackActive.Get(), (vtkDataArray*)cracked.Get(), (vtkDataArray*)damage.Get(),
-                            (vtkDataArray*)maxDamage.Get(), (vtkDataArray*)opening.Get(), (vtkDataArray*)vonMises.Get(),
-                            (vtkDataArray*)pressure.Get(), (vtkDataArray*)shrinkage.Get(), (vtkDataArray*)rho.Get(),
-                            (vtkDataArray*)radius.Get(), (vtkDataArray*)normal.Get(), (vtkDataArray*)lastNormal.Get(),
-                            (vtkDataArray*)jump.Get(), (vtkDataArray*)velocity.Get(), (vtkDataArray*)displacement.Get(),
-                            (vtkDataArray*)stress.Get()})
+    for (vtkDataArray* a :
+         {(vtkDataArray*)id.Get(), (vtkDataArray*)isBoundary.Get(), (vtkDataArray*)fullFractures.Get(),
+          (vtkDataArray*)crackActive.Get(), (vtkDataArray*)cracked.Get(), (vtkDataArray*)damage.Get(),
+          (vtkDataArray*)maxDamage.Get(), (vtkDataArray*)opening.Get(), (vtkDataArray*)vonMises.Get(),
+          (vtkDataArray*)pressure.Get(), (vtkDataArray*)shrinkage.Get(), (vtkDataArray*)rho.Get(),
+          (vtkDataArray*)radius.Get(), (vtkDataArray*)normal.Get(), (vtkDataArray*)lastNormal.Get(),
+          (vtkDataArray*)jump.Get(), (vtkDataArray*)velocity.Get(), (vtkDataArray*)displacement.Get(),
+          (vtkDataArray*)stress.Get()})
         pd->AddArray(a);
     pd->SetActiveScalars("damage");
 
@@ -134,8 +134,7 @@ std::string SphVtkRecorder::write()
     return path.string();
 }
 
-void SphVtkRecorder::writeIndex() const
-{
+void SphVtkRecorder::writeIndex() const {
     // The .pvd collection is an index of the .vtu files (file name and time), not data.
     const std::filesystem::path index(fileName + "series.pvd");
     std::ofstream out(index);
@@ -144,7 +143,8 @@ void SphVtkRecorder::writeIndex() const
     out.precision(12);
     for (std::size_t i = 0; i < iters.size(); ++i) {
         std::ostringstream f;
-        f << std::filesystem::path(fileName).filename().string() << std::setw(8) << std::setfill('0') << iters[i] << ".vtu";
+        f << std::filesystem::path(fileName).filename().string() << std::setw(8) << std::setfill('0') << iters[i]
+          << ".vtu";
         out << "  <DataSet timestep=\"" << times[i] << "\" part=\"0\" file=\"" << f.str() << "\"/>\n";
     }
     out << "</Collection>\n</VTKFile>\n";

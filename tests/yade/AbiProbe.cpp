@@ -24,18 +24,19 @@ public:
     unsigned unsignedValue = 7;
     bool boolValue = true;
     std::string stringValue = "probe";
-    Vector3r vectorValue {1, 2, 3};
+    Vector3r vectorValue{1, 2, 3};
     Matrix3r matrixValue = Matrix3r::Identity();
-    std::vector<int> idList {4, 5};
-    std::vector<Real> realList {0.25};
+    std::vector<int> idList{4, 5};
+    std::vector<Real> realList{0.25};
     Real readOnlyValue = 42;
     Real noSaveValue = 9;
     Real positiveValue = 1; // postLoad refuses non-positive values
     long actions = 0;       // how many times action() ran
 
-    HMSPH_CLASS(HmsphProbeEngine, GlobalEngine, "Test engine of hmsph's ABI probe: every attribute type, and C++ access to YADE's members.")
-    template <class V> static void attributes(V& v)
-    {
+    HMSPH_CLASS(HmsphProbeEngine, GlobalEngine,
+                "Test engine of hmsph's ABI probe: every attribute type, and C++ access to YADE's members.")
+    template <class V>
+    static void attributes(V& v) {
         v(&HmsphProbeEngine::realValue, "realValue", "A float [-].");
         v(&HmsphProbeEngine::intValue, "intValue", "An int.");
         v(&HmsphProbeEngine::longValue, "longValue", "A long.");
@@ -51,29 +52,26 @@ public:
         v(&HmsphProbeEngine::positiveValue, "positiveValue", "Must be > 0 [-].");
         v(&HmsphProbeEngine::actions, "actions", "Number of times action() ran.");
     }
-    void postLoad()
-    {
+    void postLoad() {
         if (!(positiveValue > 0))
-            throw std::invalid_argument("HmsphProbeEngine.positiveValue must be > 0, got " + std::to_string(positiveValue));
+            throw std::invalid_argument("HmsphProbeEngine.positiveValue must be > 0, got " +
+                                        std::to_string(positiveValue));
     }
     void action() override { ++actions; }
 
     // ---- C++ views of YADE objects, at the declared offsets ----
-    static Scene& currentScene()
-    {
+    static Scene& currentScene() {
         const shared_ptr<Scene>& s = Omega::instance().getScene();
         if (!s) throw std::runtime_error("no scene");
         return *s;
     }
-    static const shared_ptr<Body>& bodyById(int id)
-    {
+    static const shared_ptr<Body>& bodyById(int id) {
         Scene& s = currentScene();
         if (id < 0 || std::size_t(id) >= s.bodies->body.size() || !s.bodies->body[id])
             throw std::out_of_range("no body #" + std::to_string(id));
         return s.bodies->body[id];
     }
-    static bp::dict readScene()
-    {
+    static bp::dict readScene() {
         Scene& s = currentScene();
         bp::dict d;
         d["dt"] = s.dt;
@@ -96,15 +94,13 @@ public:
         d["engineLabels"] = engineLabels;
         return d;
     }
-    static void writeScene(Real dt, long stopAtIter, bool trackEnergy)
-    {
+    static void writeScene(Real dt, long stopAtIter, bool trackEnergy) {
         Scene& s = currentScene();
         s.dt = dt;
         s.stopAtIter = stopAtIter;
         s.trackEnergy = trackEnergy;
     }
-    static bp::dict readBody(int id)
-    {
+    static bp::dict readBody(int id) {
         const shared_ptr<Body>& b = bodyById(id);
         bp::dict d;
         d["id"] = b->id;
@@ -161,9 +157,8 @@ public:
         }
         return d;
     }
-    static void writeBody(int id, const Vector3r& pos, const Vector3r& vel, Real mass, unsigned blockedDOFs, Real radius, Real young,
-                          Real frictionAngle, const Vector3r& color)
-    {
+    static void writeBody(int id, const Vector3r& pos, const Vector3r& vel, Real mass, unsigned blockedDOFs,
+                          Real radius, Real young, Real frictionAngle, const Vector3r& color) {
         const shared_ptr<Body>& b = bodyById(id);
         State& st = *b->state;
         st.pos = pos; // through the reference, so se3.position changes too
@@ -190,8 +185,7 @@ public:
             fm->label = "written-in-c++";
         }
     }
-    static bp::dict readInteraction(int id1, int id2)
-    {
+    static bp::dict readInteraction(int id1, int id2) {
         const shared_ptr<Interaction>& I = currentScene().interactions->find(id1, id2);
         bp::dict d;
         if (!I) return d;
@@ -207,20 +201,17 @@ public:
         d["physClass"] = I->phys ? I->phys->getClassName() : std::string();
         return d;
     }
-    static void addForce(int id, const Vector3r& f, const Vector3r& t)
-    {
+    static void addForce(int id, const Vector3r& f, const Vector3r& t) {
         Scene& s = currentScene();
         s.forces.addForce(id, f);
         s.forces.addTorque(id, t);
     }
-    static Vector3r getForce(int id)
-    {
+    static Vector3r getForce(int id) {
         Scene& s = currentScene();
         s.forces.sync();
         return s.forces.getForce(id);
     }
-    static bp::dict readEngine(const shared_ptr<Engine>& e)
-    {
+    static bp::dict readEngine(const shared_ptr<Engine>& e) {
         bp::dict d;
         d["label"] = e->label;
         d["dead"] = e->dead;
@@ -230,20 +221,18 @@ public:
         d["hasScene"] = e->scene == Omega::instance().getScene().get();
         return d;
     }
-    static void writeEngine(const shared_ptr<Engine>& e, const std::string& label, bool dead, int ompThreads)
-    {
+    static void writeEngine(const shared_ptr<Engine>& e, const std::string& label, bool dead, int ompThreads) {
         e->label = label;
         e->dead = dead;
         e->ompThreads = ompThreads;
     }
-    static bp::list pluginClasses()
-    {
+    static bp::list pluginClasses() {
         bp::list l;
         for (const auto& c : ClassFactory::instance().pluginClasses) l.append(c);
         return l;
     }
-    template <class C> static void pyExtras(C& cls)
-    {
+    template <class C>
+    static void pyExtras(C& cls) {
         cls.def("readScene", &readScene).staticmethod("readScene");
         cls.def("writeScene", &writeScene).staticmethod("writeScene");
         cls.def("readBody", &readBody).staticmethod("readBody");
@@ -264,16 +253,20 @@ public:
     HmsphProbeShape() { createIndex(); }
     HMSPH_CLASS(HmsphProbeShape, Sphere, "Test shape of hmsph's ABI probe.")
     HMSPH_INDEXABLE(HmsphProbeShape, Sphere)
-    template <class V> static void attributes(V& v) { v(&HmsphProbeShape::extra, "extra", "An extra float [m]."); }
-    template <class C> static void pyExtras(C& cls)
-    {
-        cls.def("classIndices", +[](const HmsphProbeShape& s) {
-            bp::list l;
-            l.append(s.getClassIndex());
-            l.append(s.getBaseClassIndex(1));
-            l.append(s.getBaseClassIndex(2));
-            return l;
-        });
+    template <class V>
+    static void attributes(V& v) {
+        v(&HmsphProbeShape::extra, "extra", "An extra float [m].");
+    }
+    template <class C>
+    static void pyExtras(C& cls) {
+        cls.def(
+            "classIndices", +[](const HmsphProbeShape& s) {
+                bp::list l;
+                l.append(s.getClassIndex());
+                l.append(s.getBaseClassIndex(1));
+                l.append(s.getBaseClassIndex(2));
+                return l;
+            });
     }
 };
 

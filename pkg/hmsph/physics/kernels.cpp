@@ -15,115 +15,114 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 void require_positive(const char* name, double value) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    std::ostringstream msg;
-    msg << name << " must be positive and finite, got " << value;
-    throw std::invalid_argument(msg.str());
-  }
+    if (!(value > 0.0) || !std::isfinite(value)) {
+        std::ostringstream msg;
+        msg << name << " must be positive and finite, got " << value;
+        throw std::invalid_argument(msg.str());
+    }
 }
 
-}  // namespace
+} // namespace
 
 double smoothing_length(double ratio, double spacing) {
-  require_positive("smoothing length ratio (h / spacing)", ratio);
-  require_positive("particle spacing [m]", spacing);
-  return ratio * spacing;
+    require_positive("smoothing length ratio (h / spacing)", ratio);
+    require_positive("particle spacing [m]", spacing);
+    return ratio * spacing;
 }
 
 Kernel::Kernel(KernelType type, double h) : type_(type), h_(h) {
-  require_positive("smoothing length h [m]", h);
-  inv_h_ = 1.0 / h;
-  const double norm = (type == KernelType::CubicSpline) ? 1.0 / kPi : 21.0 / (16.0 * kPi);
-  value_factor_ = norm * inv_h_ * inv_h_ * inv_h_;
-  derivative_factor_ = value_factor_ * inv_h_;
+    require_positive("smoothing length h [m]", h);
+    inv_h_ = 1.0 / h;
+    const double norm = (type == KernelType::CubicSpline) ? 1.0 / kPi : 21.0 / (16.0 * kPi);
+    value_factor_ = norm * inv_h_ * inv_h_ * inv_h_;
+    derivative_factor_ = value_factor_ * inv_h_;
 }
 
 double Kernel::value(double r) const {
-  const double q = r * inv_h_;
-  if (q >= 2.0) return 0.0;
-  if (type_ == KernelType::CubicSpline) {
-    if (q < 1.0) return value_factor_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double a = 2.0 - q;
-    return value_factor_ * 0.25 * a * a * a;
-  }
-  // Wendland C2: (1 - q/2)^4 (2q + 1)
-  const double a = 1.0 - 0.5 * q;
-  const double a2 = a * a;
-  return value_factor_ * a2 * a2 * (2.0 * q + 1.0);
+    const double q = r * inv_h_;
+    if (q >= 2.0) return 0.0;
+    if (type_ == KernelType::CubicSpline) {
+        if (q < 1.0) return value_factor_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+        const double a = 2.0 - q;
+        return value_factor_ * 0.25 * a * a * a;
+    }
+    // Wendland C2: (1 - q/2)^4 (2q + 1)
+    const double a = 1.0 - 0.5 * q;
+    const double a2 = a * a;
+    return value_factor_ * a2 * a2 * (2.0 * q + 1.0);
 }
 
 double Kernel::derivative(double r) const {
-  const double q = r * inv_h_;
-  if (q >= 2.0) return 0.0;
-  if (type_ == KernelType::CubicSpline) {
-    if (q < 1.0) return derivative_factor_ * (-3.0 * q + 2.25 * q * q);
-    const double a = 2.0 - q;
-    return derivative_factor_ * (-0.75 * a * a);
-  }
-  const double a = 1.0 - 0.5 * q;
-  return derivative_factor_ * (-5.0 * q * a * a * a);
+    const double q = r * inv_h_;
+    if (q >= 2.0) return 0.0;
+    if (type_ == KernelType::CubicSpline) {
+        if (q < 1.0) return derivative_factor_ * (-3.0 * q + 2.25 * q * q);
+        const double a = 2.0 - q;
+        return derivative_factor_ * (-0.75 * a * a);
+    }
+    const double a = 1.0 - 0.5 * q;
+    return derivative_factor_ * (-5.0 * q * a * a * a);
 }
 
 Vector3 Kernel::gradient(const Vector3& r_ij) const {
-  const double r = r_ij.norm();
-  const double q = r * inv_h_;
-  if (q >= 2.0) return Vector3::Zero();
-  // grad = (dW/dr / r) r_ij, with (dW/dr)/r = derivative_factor / h * (f'(q)/q): no 1/r.
-  double fq_over_q;
-  if (type_ == KernelType::CubicSpline) {
-    if (q < 1.0) {
-      fq_over_q = -3.0 + 2.25 * q;
+    const double r = r_ij.norm();
+    const double q = r * inv_h_;
+    if (q >= 2.0) return Vector3::Zero();
+    // grad = (dW/dr / r) r_ij, with (dW/dr)/r = derivative_factor / h * (f'(q)/q): no 1/r.
+    double fq_over_q;
+    if (type_ == KernelType::CubicSpline) {
+        if (q < 1.0) {
+            fq_over_q = -3.0 + 2.25 * q;
+        } else {
+            const double a = 2.0 - q;
+            fq_over_q = -0.75 * a * a / q;
+        }
     } else {
-      const double a = 2.0 - q;
-      fq_over_q = -0.75 * a * a / q;
+        const double a = 1.0 - 0.5 * q;
+        fq_over_q = -5.0 * a * a * a;
     }
-  } else {
-    const double a = 1.0 - 0.5 * q;
-    fq_over_q = -5.0 * a * a * a;
-  }
-  return (derivative_factor_ * inv_h_ * fq_over_q) * r_ij;
+    return (derivative_factor_ * inv_h_ * fq_over_q) * r_ij;
 }
 
 Matrix3 correction_matrix(const Matrix3& moment, bool* applied, double max_condition) {
-  if (applied) *applied = false;
-  if (!moment.allFinite()) return Matrix3::Identity();
-  // Inverse by the adjugate: cheap, and it gives the condition number for free.
-  Matrix3 adj;
-  const Matrix3& m = moment;
-  adj(0, 0) = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
-  adj(0, 1) = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
-  adj(0, 2) = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
-  adj(1, 0) = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
-  adj(1, 1) = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
-  adj(1, 2) = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
-  adj(2, 0) = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
-  adj(2, 1) = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
-  adj(2, 2) = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-  const double det = m(0, 0) * adj(0, 0) + m(0, 1) * adj(1, 0) + m(0, 2) * adj(2, 0);
-  // cond_F = |M|_F |M^-1|_F = |M|_F |adj M|_F / |det M|. A physical neighbourhood has
-  // det > 0 (M is close to a positive multiple of a rotation-free matrix).
-  const double scale = m.norm() * adj.norm();
-  if (!(det > 0.0) || !(scale <= max_condition * det)) return Matrix3::Identity();
-  const Matrix3 inv = adj / det;
-  if (!inv.allFinite()) return Matrix3::Identity();
-  if (applied) *applied = true;
-  return inv;
+    if (applied) *applied = false;
+    if (!moment.allFinite()) return Matrix3::Identity();
+    // Inverse by the adjugate: cheap, and it gives the condition number for free.
+    Matrix3 adj;
+    const Matrix3& m = moment;
+    adj(0, 0) = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+    adj(0, 1) = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
+    adj(0, 2) = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+    adj(1, 0) = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
+    adj(1, 1) = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
+    adj(1, 2) = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
+    adj(2, 0) = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
+    adj(2, 1) = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
+    adj(2, 2) = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    const double det = m(0, 0) * adj(0, 0) + m(0, 1) * adj(1, 0) + m(0, 2) * adj(2, 0);
+    // cond_F = |M|_F |M^-1|_F = |M|_F |adj M|_F / |det M|. A physical neighbourhood has
+    // det > 0 (M is close to a positive multiple of a rotation-free matrix).
+    const double scale = m.norm() * adj.norm();
+    if (!(det > 0.0) || !(scale <= max_condition * det)) return Matrix3::Identity();
+    const Matrix3 inv = adj / det;
+    if (!inv.allFinite()) return Matrix3::Identity();
+    if (applied) *applied = true;
+    return inv;
 }
-
 
 Matrix3 bounded_correction_matrix(const Matrix3& moment, double min_singular_value) {
-  if (!(min_singular_value > 0.0 && min_singular_value <= 1.0))
-    throw std::invalid_argument("bounded_correction_matrix: min_singular_value must be in (0, 1], got " +
-                                std::to_string(min_singular_value));
-  if (!moment.allFinite()) return Matrix3::Identity();
-  // Fast path: a well-conditioned neighbourhood, whose inverse is already bounded.
-  bool applied = false;
-  const Matrix3 inv = correction_matrix(moment, &applied, kDefaultMaxCorrectionCondition);
-  // |B|_2 <= |B|_F; |B|_F <= 1/floor is enough, and |M^-1|_2 = 1/s_min.
-  if (applied && inv.norm() <= 1.0 / min_singular_value) return inv;
-  Eigen::JacobiSVD<Matrix3> svd(moment, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Vector3 s = svd.singularValues().cwiseMax(min_singular_value);
-  const Matrix3 b = svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
-  return b.allFinite() ? b : Matrix3::Identity();
+    if (!(min_singular_value > 0.0 && min_singular_value <= 1.0))
+        throw std::invalid_argument("bounded_correction_matrix: min_singular_value must be in (0, 1], got " +
+                                    std::to_string(min_singular_value));
+    if (!moment.allFinite()) return Matrix3::Identity();
+    // Fast path: a well-conditioned neighbourhood, whose inverse is already bounded.
+    bool applied = false;
+    const Matrix3 inv = correction_matrix(moment, &applied, kDefaultMaxCorrectionCondition);
+    // |B|_2 <= |B|_F; |B|_F <= 1/floor is enough, and |M^-1|_2 = 1/s_min.
+    if (applied && inv.norm() <= 1.0 / min_singular_value) return inv;
+    Eigen::JacobiSVD<Matrix3> svd(moment, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Vector3 s = svd.singularValues().cwiseMax(min_singular_value);
+    const Matrix3 b = svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+    return b.allFinite() ? b : Matrix3::Identity();
 }
-}  // namespace hmsph
+} // namespace hmsph

@@ -12,8 +12,8 @@
 namespace hmsph {
 
 enum class KernelType {
-  CubicSpline,  ///< Monaghan & Lattanzio (1985) cubic B-spline, support 2h
-  WendlandC2,   ///< Wendland C2 in 3D (Dehnen & Aly 2012 scaling), support 2h
+    CubicSpline, ///< Monaghan & Lattanzio (1985) cubic B-spline, support 2h
+    WendlandC2,  ///< Wendland C2 in 3D (Dehnen & Aly 2012 scaling), support 2h
 };
 
 /// h = ratio * spacing. Throws std::invalid_argument for non-positive ratio or spacing.
@@ -21,28 +21,28 @@ double smoothing_length(double ratio, double spacing);
 
 /// A kernel of fixed type and smoothing length h [m]. Cheap to copy; all methods const.
 class Kernel {
- public:
-  /// Throws std::invalid_argument if h is not positive and finite.
-  Kernel(KernelType type, double h);
+public:
+    /// Throws std::invalid_argument if h is not positive and finite.
+    Kernel(KernelType type, double h);
 
-  KernelType type() const { return type_; }
-  double smoothing_length() const { return h_; }
-  /// Radius beyond which W and grad W vanish: 2h for both kernels.
-  double support_radius() const { return 2.0 * h_; }
+    KernelType type() const { return type_; }
+    double smoothing_length() const { return h_; }
+    /// Radius beyond which W and grad W vanish: 2h for both kernels.
+    double support_radius() const { return 2.0 * h_; }
 
-  /// W(r, h) [1/m^3].
-  double value(double r) const;
-  /// dW/dr [1/m^4] (non-positive).
-  double derivative(double r) const;
-  /// grad_i W_ij for r_ij = x_i - x_j [1/m^4]. Zero at r = 0 and for r >= 2h.
-  Vector3 gradient(const Vector3& r_ij) const;
+    /// W(r, h) [1/m^3].
+    double value(double r) const;
+    /// dW/dr [1/m^4] (non-positive).
+    double derivative(double r) const;
+    /// grad_i W_ij for r_ij = x_i - x_j [1/m^4]. Zero at r = 0 and for r >= 2h.
+    Vector3 gradient(const Vector3& r_ij) const;
 
- private:
-  KernelType type_;
-  double h_;
-  double inv_h_;
-  double value_factor_;       // normalisation / h^3
-  double derivative_factor_;  // normalisation / h^4
+private:
+    KernelType type_;
+    double h_;
+    double inv_h_;
+    double value_factor_;      // normalisation / h^3
+    double derivative_factor_; // normalisation / h^4
 };
 
 // ---------------------------------------------------------------------------------------
@@ -59,7 +59,7 @@ class Kernel {
 
 /// One neighbour's contribution to M_i: V_j grad_i W_ij (x) x_ji, with x_ji = x_j - x_i.
 inline Matrix3 gradient_moment_term(double V_j, const Vector3& x_ji, const Vector3& grad_W) {
-  return V_j * grad_W * x_ji.transpose();
+    return V_j * grad_W * x_ji.transpose();
 }
 
 /// Default largest accepted Frobenius condition number of M_i.
@@ -84,7 +84,7 @@ Matrix3 bounded_correction_matrix(const Matrix3& moment, double min_singular_val
 /// One neighbour's contribution to the velocity gradient L_i:
 /// V_j (v_j - v_i) (x) grad, where grad is grad_i W_ij or the corrected B_i grad_i W_ij.
 inline Matrix3 velocity_gradient_term(double V_j, const Vector3& v_ji, const Vector3& grad) {
-  return V_j * v_ji * grad.transpose();
+    return V_j * v_ji * grad.transpose();
 }
 
-}  // namespace hmsph
+} // namespace hmsph

@@ -5,22 +5,22 @@
 namespace hmsph {
 
 struct MaterialParameters {
-  double young_modulus = 0.0;       ///< E [Pa]
-  double poisson_ratio = 0.0;       ///< nu [-], in (-1, 0.5)
-  double tensile_strength = 0.0;    ///< sigma_t^0 [Pa] (eq. 10)
-  double cohesion = 0.0;            ///< C^0 [Pa] (eq. 10)
-  double friction_angle_rad = 0.0;  ///< phi [rad], in [0, pi/2) (eq. 10-11)
-  double fracture_energy_I = 0.0;   ///< G_I [N/m]: u_nc = 2 G_I / sigma_t^0
-  double fracture_energy_II = 0.0;  ///< G_II [N/m]: u_sc = 2 G_II / C^0
-  double crack_penalty = 1e3;       ///< kappa [-]: k_n0 = k_s0 = kappa E / H (eq. 9)
-  double solver_tolerance = 1e-10;  ///< traction continuity (eq. 5): |sigma n - t| /
-                                    ///< max(|sigma_tr n|, |t|, sigma_t^0)
-  int solver_max_iterations = 25;   ///< Newton iteration cap per particle update
+    double young_modulus = 0.0;      ///< E [Pa]
+    double poisson_ratio = 0.0;      ///< nu [-], in (-1, 0.5)
+    double tensile_strength = 0.0;   ///< sigma_t^0 [Pa] (eq. 10)
+    double cohesion = 0.0;           ///< C^0 [Pa] (eq. 10)
+    double friction_angle_rad = 0.0; ///< phi [rad], in [0, pi/2) (eq. 10-11)
+    double fracture_energy_I = 0.0;  ///< G_I [N/m]: u_nc = 2 G_I / sigma_t^0
+    double fracture_energy_II = 0.0; ///< G_II [N/m]: u_sc = 2 G_II / C^0
+    double crack_penalty = 1e3;      ///< kappa [-]: k_n0 = k_s0 = kappa E / H (eq. 9)
+    double solver_tolerance = 1e-10; ///< traction continuity (eq. 5): |sigma n - t| /
+                                     ///< max(|sigma_tr n|, |t|, sigma_t^0)
+    int solver_max_iterations = 25;  ///< Newton iteration cap per particle update
 
-  /// Throws std::invalid_argument naming the parameter and its value if any is out of
-  /// range: E, sigma_t, C, G_I, G_II, kappa, tolerance not positive (and finite);
-  /// nu outside (-1, 0.5); phi outside [0, 90) degrees; max iterations < 1.
-  void validate() const;
+    /// Throws std::invalid_argument naming the parameter and its value if any is out of
+    /// range: E, sigma_t, C, G_I, G_II, kappa, tolerance not positive (and finite);
+    /// nu outside (-1, 0.5); phi outside [0, 90) degrees; max iterations < 1.
+    void validate() const;
 };
 
 double degrees_to_radians(double degrees);
@@ -36,4 +36,4 @@ MaterialParameters werribee_clay(double gwc_percent);
 /// phi = 30 deg (method.md 5).
 MaterialParameters rodriguez_disc_material();
 
-}  // namespace hmsph
+} // namespace hmsph

@@ -19,9 +19,8 @@ namespace hmsph {
 /// itself antisymmetric: pair_force(j, i, ..., -grad) == -pair_force(i, j, ..., grad)
 /// exactly, provided Pi and f_n are symmetric (as the helpers below compute them).
 /// Use the uncorrected (antisymmetric) kernel gradient here.
-Vector3 pair_force(double m_i, double m_j, double rho_i, double rho_j, const Matrix3& sigma_i,
-                   const Matrix3& sigma_j, const Matrix3& artificial_i,
-                   const Matrix3& artificial_j, double f_n, double viscosity,
+Vector3 pair_force(double m_i, double m_j, double rho_i, double rho_j, const Matrix3& sigma_i, const Matrix3& sigma_j,
+                   const Matrix3& artificial_i, const Matrix3& artificial_j, double f_n, double viscosity,
                    const Vector3& grad_W_ij);
 
 /// Force on particle i from particle j [N] in the kernel-gradient-corrected form
@@ -35,9 +34,8 @@ Vector3 pair_force(double m_i, double m_j, double rho_i, double rho_j, const Mat
 /// Antisymmetric bit for bit like pair_force; with B = I and equal densities it equals
 /// pair_force.
 Vector3 corrected_pair_force(double m_i, double m_j, double V_i, double V_j, const Matrix3& sigma_i,
-                             const Matrix3& sigma_j, const Matrix3& correction_i,
-                             const Matrix3& correction_j, const Matrix3& artificial_i,
-                             const Matrix3& artificial_j, double f_n, double viscosity,
+                             const Matrix3& sigma_j, const Matrix3& correction_i, const Matrix3& correction_j,
+                             const Matrix3& artificial_i, const Matrix3& artificial_j, double f_n, double viscosity,
                              const Vector3& grad_W_ij);
 
 /// Artificial stress of one particle (Monaghan 2000; Gray, Monaghan & Swift 2001): in the
@@ -52,8 +50,8 @@ double artificial_stress_factor(double w_ij, double w_dp, double exponent);
 /// v_ij = v_i - v_j: if v_ij . x_ij < 0,
 ///   mu = h v_ij.x_ij / (|x_ij|^2 + 0.01 h^2),  Pi = (-alpha c_ij mu + beta mu^2) / rho_ij,
 /// with c_ij, rho_ij the pair means; 0 otherwise. Symmetric in i, j bit for bit.
-double monaghan_viscosity(const Vector3& x_ij, const Vector3& v_ij, double h, double c_i,
-                          double c_j, double rho_i, double rho_j, double alpha, double beta);
+double monaghan_viscosity(const Vector3& x_ij, const Vector3& v_ij, double h, double c_i, double c_j, double rho_i,
+                          double rho_j, double alpha, double beta);
 
 /// P-wave speed c_p = sqrt((K + 4G/3) / rho) [m/s]. Throws for non-positive E, rho or
 /// nu outside (-1, 0.5).
@@ -63,4 +61,4 @@ double p_wave_speed(double young, double poisson, double rho);
 /// non-positive courant, h, c_p or negative |v|max.
 double cfl_time_step(double courant, double h, double p_wave_speed, double max_speed);
 
-}  // namespace hmsph
+} // namespace hmsph

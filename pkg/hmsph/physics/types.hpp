@@ -10,8 +10,12 @@ using Vector3 = Eigen::Matrix<double, 3, 1>;
 using Matrix3 = Eigen::Matrix<double, 3, 3>;
 
 /// sym(A) = (A + A^T) / 2
-inline Matrix3 sym(const Matrix3& a) { return 0.5 * (a + a.transpose()); }
+inline Matrix3 sym(const Matrix3& a) {
+    return 0.5 * (a + a.transpose());
+}
 /// skw(A) = (A - A^T) / 2
-inline Matrix3 skw(const Matrix3& a) { return 0.5 * (a - a.transpose()); }
+inline Matrix3 skw(const Matrix3& a) {
+    return 0.5 * (a - a.transpose());
+}
 
-}  // namespace hmsph
+} // namespace hmsph

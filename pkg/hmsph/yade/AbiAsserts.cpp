@@ -17,9 +17,11 @@
 
 namespace yade {
 
-static_assert(sizeof(Factorable) == 24 && alignof(Factorable) == 8, "Factorable: size or alignment differs from libyade");
+static_assert(sizeof(Factorable) == 24 && alignof(Factorable) == 8,
+              "Factorable: size or alignment differs from libyade");
 
-static_assert(sizeof(Serializable) == 24 && alignof(Serializable) == 8, "Serializable: size or alignment differs from libyade");
+static_assert(sizeof(Serializable) == 24 && alignof(Serializable) == 8,
+              "Serializable: size or alignment differs from libyade");
 
 static_assert(sizeof(Indexable) == 8 && alignof(Indexable) == 8, "Indexable: size or alignment differs from libyade");
 
@@ -75,7 +77,8 @@ static_assert(sizeof(IGeom) == 32 && alignof(IGeom) == 8, "IGeom: size or alignm
 
 static_assert(sizeof(IPhys) == 32 && alignof(IPhys) == 8, "IPhys: size or alignment differs from libyade");
 
-static_assert(sizeof(Interaction) == 168 && alignof(Interaction) == 8, "Interaction: size or alignment differs from libyade");
+static_assert(sizeof(Interaction) == 168 && alignof(Interaction) == 8,
+              "Interaction: size or alignment differs from libyade");
 static_assert(offsetof(Interaction, isActive) == 24, "Interaction::isActive is not at libyade's offset 24");
 static_assert(offsetof(Interaction, functorCache) == 32, "Interaction::functorCache is not at libyade's offset 32");
 static_assert(offsetof(Interaction, id1) == 88, "Interaction::id1 is not at libyade's offset 88");
@@ -102,29 +105,46 @@ static_assert(offsetof(Body, clumpId) == 152, "Body::clumpId is not at libyade's
 static_assert(offsetof(Body, iterBorn) == 160, "Body::iterBorn is not at libyade's offset 160");
 static_assert(offsetof(Body, timeBorn) == 168, "Body::timeBorn is not at libyade's offset 168");
 
-static_assert(sizeof(BodyContainer) == 200 && alignof(BodyContainer) == 8, "BodyContainer: size or alignment differs from libyade");
+static_assert(sizeof(BodyContainer) == 200 && alignof(BodyContainer) == 8,
+              "BodyContainer: size or alignment differs from libyade");
 static_assert(offsetof(BodyContainer, body) == 24, "BodyContainer::body is not at libyade's offset 24");
 static_assert(offsetof(BodyContainer, dirty) == 48, "BodyContainer::dirty is not at libyade's offset 48");
-static_assert(offsetof(BodyContainer, checkedByCollider) == 49, "BodyContainer::checkedByCollider is not at libyade's offset 49");
-static_assert(offsetof(BodyContainer, insertedBodies) == 56, "BodyContainer::insertedBodies is not at libyade's offset 56");
+static_assert(offsetof(BodyContainer, checkedByCollider) == 49,
+              "BodyContainer::checkedByCollider is not at libyade's offset 49");
+static_assert(offsetof(BodyContainer, insertedBodies) == 56,
+              "BodyContainer::insertedBodies is not at libyade's offset 56");
 static_assert(offsetof(BodyContainer, erasedBodies) == 80, "BodyContainer::erasedBodies is not at libyade's offset 80");
 static_assert(offsetof(BodyContainer, realBodies) == 104, "BodyContainer::realBodies is not at libyade's offset 104");
-static_assert(offsetof(BodyContainer, useRedirection) == 128, "BodyContainer::useRedirection is not at libyade's offset 128");
-static_assert(offsetof(BodyContainer, enableRedirection) == 129, "BodyContainer::enableRedirection is not at libyade's offset 129");
-static_assert(offsetof(BodyContainer, subdomainBodies) == 136, "BodyContainer::subdomainBodies is not at libyade's offset 136");
-static_assert(offsetof(BodyContainer, drawloopmutex) == 160, "BodyContainer::drawloopmutex is not at libyade's offset 160");
+static_assert(offsetof(BodyContainer, useRedirection) == 128,
+              "BodyContainer::useRedirection is not at libyade's offset 128");
+static_assert(offsetof(BodyContainer, enableRedirection) == 129,
+              "BodyContainer::enableRedirection is not at libyade's offset 129");
+static_assert(offsetof(BodyContainer, subdomainBodies) == 136,
+              "BodyContainer::subdomainBodies is not at libyade's offset 136");
+static_assert(offsetof(BodyContainer, drawloopmutex) == 160,
+              "BodyContainer::drawloopmutex is not at libyade's offset 160");
 
-static_assert(sizeof(InteractionContainer) == 192 && alignof(InteractionContainer) == 8, "InteractionContainer: size or alignment differs from libyade");
-static_assert(offsetof(InteractionContainer, linIntrs) == 24, "InteractionContainer::linIntrs is not at libyade's offset 24");
-static_assert(offsetof(InteractionContainer, sortedIntrs) == 48, "InteractionContainer::sortedIntrs is not at libyade's offset 48");
-static_assert(offsetof(InteractionContainer, bodies) == 72, "InteractionContainer::bodies is not at libyade's offset 72");
-static_assert(offsetof(InteractionContainer, currSize) == 80, "InteractionContainer::currSize is not at libyade's offset 80");
+static_assert(sizeof(InteractionContainer) == 192 && alignof(InteractionContainer) == 8,
+              "InteractionContainer: size or alignment differs from libyade");
+static_assert(offsetof(InteractionContainer, linIntrs) == 24,
+              "InteractionContainer::linIntrs is not at libyade's offset 24");
+static_assert(offsetof(InteractionContainer, sortedIntrs) == 48,
+              "InteractionContainer::sortedIntrs is not at libyade's offset 48");
+static_assert(offsetof(InteractionContainer, bodies) == 72,
+              "InteractionContainer::bodies is not at libyade's offset 72");
+static_assert(offsetof(InteractionContainer, currSize) == 80,
+              "InteractionContainer::currSize is not at libyade's offset 80");
 static_assert(offsetof(InteractionContainer, empty) == 88, "InteractionContainer::empty is not at libyade's offset 88");
-static_assert(offsetof(InteractionContainer, interaction) == 104, "InteractionContainer::interaction is not at libyade's offset 104");
-static_assert(offsetof(InteractionContainer, dirty) == 128, "InteractionContainer::dirty is not at libyade's offset 128");
-static_assert(offsetof(InteractionContainer, drawloopmutex) == 136, "InteractionContainer::drawloopmutex is not at libyade's offset 136");
-static_assert(offsetof(InteractionContainer, serializeSorted) == 176, "InteractionContainer::serializeSorted is not at libyade's offset 176");
-static_assert(offsetof(InteractionContainer, iterColliderLastRun) == 184, "InteractionContainer::iterColliderLastRun is not at libyade's offset 184");
+static_assert(offsetof(InteractionContainer, interaction) == 104,
+              "InteractionContainer::interaction is not at libyade's offset 104");
+static_assert(offsetof(InteractionContainer, dirty) == 128,
+              "InteractionContainer::dirty is not at libyade's offset 128");
+static_assert(offsetof(InteractionContainer, drawloopmutex) == 136,
+              "InteractionContainer::drawloopmutex is not at libyade's offset 136");
+static_assert(offsetof(InteractionContainer, serializeSorted) == 176,
+              "InteractionContainer::serializeSorted is not at libyade's offset 176");
+static_assert(offsetof(InteractionContainer, iterColliderLastRun) == 184,
+              "InteractionContainer::iterColliderLastRun is not at libyade's offset 184");
 
 static_assert(sizeof(Scene) == 752 && alignof(Scene) == 8, "Scene: size or alignment differs from libyade");
 static_assert(offsetof(Scene, hostNameMax) == 24, "Scene::hostNameMax is not at libyade's offset 24");
@@ -143,7 +163,8 @@ static_assert(offsetof(Scene, stopAtTime) == 488, "Scene::stopAtTime is not at l
 static_assert(offsetof(Scene, isPeriodic) == 496, "Scene::isPeriodic is not at libyade's offset 496");
 static_assert(offsetof(Scene, trackEnergy) == 497, "Scene::trackEnergy is not at libyade's offset 497");
 static_assert(offsetof(Scene, doSort) == 498, "Scene::doSort is not at libyade's offset 498");
-static_assert(offsetof(Scene, runInternalConsistencyChecks) == 499, "Scene::runInternalConsistencyChecks is not at libyade's offset 499");
+static_assert(offsetof(Scene, runInternalConsistencyChecks) == 499,
+              "Scene::runInternalConsistencyChecks is not at libyade's offset 499");
 static_assert(offsetof(Scene, selectedBody) == 500, "Scene::selectedBody is not at libyade's offset 500");
 static_assert(offsetof(Scene, subdomain) == 504, "Scene::subdomain is not at libyade's offset 504");
 static_assert(offsetof(Scene, subD) == 512, "Scene::subD is not at libyade's offset 512");
@@ -167,41 +188,55 @@ static_assert(offsetof(Engine, dead) == 64, "Engine::dead is not at libyade's of
 static_assert(offsetof(Engine, ompThreads) == 68, "Engine::ompThreads is not at libyade's offset 68");
 static_assert(offsetof(Engine, label) == 72, "Engine::label is not at libyade's offset 72");
 
-static_assert(sizeof(GlobalEngine) == 104 && alignof(GlobalEngine) == 8, "GlobalEngine: size or alignment differs from libyade");
+static_assert(sizeof(GlobalEngine) == 104 && alignof(GlobalEngine) == 8,
+              "GlobalEngine: size or alignment differs from libyade");
 
 static_assert(sizeof(Functor) == 80 && alignof(Functor) == 8, "Functor: size or alignment differs from libyade");
 static_assert(offsetof(Functor, timingDeltas) == 24, "Functor::timingDeltas is not at libyade's offset 24");
 static_assert(offsetof(Functor, scene) == 40, "Functor::scene is not at libyade's offset 40");
 static_assert(offsetof(Functor, label) == 48, "Functor::label is not at libyade's offset 48");
 
-static_assert(sizeof(BoundFunctor) == 88 && alignof(BoundFunctor) == 8, "BoundFunctor: size or alignment differs from libyade");
+static_assert(sizeof(BoundFunctor) == 88 && alignof(BoundFunctor) == 8,
+              "BoundFunctor: size or alignment differs from libyade");
 
-static_assert(sizeof(IGeomFunctor) == 88 && alignof(IGeomFunctor) == 8, "IGeomFunctor: size or alignment differs from libyade");
+static_assert(sizeof(IGeomFunctor) == 88 && alignof(IGeomFunctor) == 8,
+              "IGeomFunctor: size or alignment differs from libyade");
 
-static_assert(sizeof(IPhysFunctor) == 88 && alignof(IPhysFunctor) == 8, "IPhysFunctor: size or alignment differs from libyade");
+static_assert(sizeof(IPhysFunctor) == 88 && alignof(IPhysFunctor) == 8,
+              "IPhysFunctor: size or alignment differs from libyade");
 
-static_assert(sizeof(LawFunctor) == 88 && alignof(LawFunctor) == 8, "LawFunctor: size or alignment differs from libyade");
+static_assert(sizeof(LawFunctor) == 88 && alignof(LawFunctor) == 8,
+              "LawFunctor: size or alignment differs from libyade");
 
-static_assert(sizeof(ClassFactory) == 168 && alignof(ClassFactory) == 8, "ClassFactory: size or alignment differs from libyade");
+static_assert(sizeof(ClassFactory) == 168 && alignof(ClassFactory) == 8,
+              "ClassFactory: size or alignment differs from libyade");
 static_assert(offsetof(ClassFactory, dlm) == 8, "ClassFactory::dlm is not at libyade's offset 8");
 static_assert(offsetof(ClassFactory, map) == 96, "ClassFactory::map is not at libyade's offset 96");
-static_assert(offsetof(ClassFactory, pluginClasses) == 144, "ClassFactory::pluginClasses is not at libyade's offset 144");
+static_assert(offsetof(ClassFactory, pluginClasses) == 144,
+              "ClassFactory::pluginClasses is not at libyade's offset 144");
 
-static_assert(sizeof(ForceContainer) == 304 && alignof(ForceContainer) == 8, "ForceContainer: size or alignment differs from libyade");
+static_assert(sizeof(ForceContainer) == 304 && alignof(ForceContainer) == 8,
+              "ForceContainer: size or alignment differs from libyade");
 static_assert(offsetof(ForceContainer, _forceData) == 0, "ForceContainer::_forceData is not at libyade's offset 0");
 static_assert(offsetof(ForceContainer, _torqueData) == 24, "ForceContainer::_torqueData is not at libyade's offset 24");
 static_assert(offsetof(ForceContainer, _maxId) == 48, "ForceContainer::_maxId is not at libyade's offset 48");
-static_assert(offsetof(ForceContainer, sizeOfThreads) == 72, "ForceContainer::sizeOfThreads is not at libyade's offset 72");
+static_assert(offsetof(ForceContainer, sizeOfThreads) == 72,
+              "ForceContainer::sizeOfThreads is not at libyade's offset 72");
 static_assert(offsetof(ForceContainer, _force) == 96, "ForceContainer::_force is not at libyade's offset 96");
 static_assert(offsetof(ForceContainer, _torque) == 120, "ForceContainer::_torque is not at libyade's offset 120");
 static_assert(offsetof(ForceContainer, _permForce) == 144, "ForceContainer::_permForce is not at libyade's offset 144");
-static_assert(offsetof(ForceContainer, _permTorque) == 168, "ForceContainer::_permTorque is not at libyade's offset 168");
+static_assert(offsetof(ForceContainer, _permTorque) == 168,
+              "ForceContainer::_permTorque is not at libyade's offset 168");
 static_assert(offsetof(ForceContainer, size) == 192, "ForceContainer::size is not at libyade's offset 192");
-static_assert(offsetof(ForceContainer, syncedSizes) == 200, "ForceContainer::syncedSizes is not at libyade's offset 200");
+static_assert(offsetof(ForceContainer, syncedSizes) == 200,
+              "ForceContainer::syncedSizes is not at libyade's offset 200");
 static_assert(offsetof(ForceContainer, nThreads) == 204, "ForceContainer::nThreads is not at libyade's offset 204");
-static_assert(offsetof(ForceContainer, permForceUsed) == 208, "ForceContainer::permForceUsed is not at libyade's offset 208");
-static_assert(offsetof(ForceContainer, permForceSynced) == 209, "ForceContainer::permForceSynced is not at libyade's offset 209");
-static_assert(offsetof(ForceContainer, globalMutex) == 216, "ForceContainer::globalMutex is not at libyade's offset 216");
+static_assert(offsetof(ForceContainer, permForceUsed) == 208,
+              "ForceContainer::permForceUsed is not at libyade's offset 208");
+static_assert(offsetof(ForceContainer, permForceSynced) == 209,
+              "ForceContainer::permForceSynced is not at libyade's offset 209");
+static_assert(offsetof(ForceContainer, globalMutex) == 216,
+              "ForceContainer::globalMutex is not at libyade's offset 216");
 static_assert(offsetof(ForceContainer, _zero) == 256, "ForceContainer::_zero is not at libyade's offset 256");
 static_assert(offsetof(ForceContainer, synced) == 280, "ForceContainer::synced is not at libyade's offset 280");
 static_assert(offsetof(ForceContainer, syncCount) == 288, "ForceContainer::syncCount is not at libyade's offset 288");

@@ -39,16 +39,16 @@ public:
 
 class BodyContainer : public Serializable {
 public:
-    std::vector<shared_ptr<Body>> body;        // 24: indexed by id; erased bodies leave null pointers
-    bool dirty;                                // 48
-    bool checkedByCollider;                    // 49
-    std::vector<int> insertedBodies;           // 56
-    std::vector<int> erasedBodies;             // 80
-    std::vector<int> realBodies;               // 104
-    bool useRedirection;                       // 128
-    bool enableRedirection;                    // 129
-    std::vector<int> subdomainBodies;          // 136
-    std::mutex drawloopmutex;                  // 160
+    std::vector<shared_ptr<Body>> body; // 24: indexed by id; erased bodies leave null pointers
+    bool dirty;                         // 48
+    bool checkedByCollider;             // 49
+    std::vector<int> insertedBodies;    // 56
+    std::vector<int> erasedBodies;      // 80
+    std::vector<int> realBodies;        // 104
+    bool useRedirection;                // 128
+    bool enableRedirection;             // 129
+    std::vector<int> subdomainBodies;   // 136
+    std::mutex drawloopmutex;           // 160
 
     std::size_t size() const; // libyade
     HMSPH_ABI_SERIALIZABLE_SLOTS(BodyContainer)
@@ -56,16 +56,16 @@ public:
 
 class InteractionContainer : public Serializable {
 public:
-    std::vector<shared_ptr<Interaction>> linIntrs;     // 24: all interactions, in no order
-    std::vector<shared_ptr<Interaction>> sortedIntrs;  // 48
-    const std::vector<shared_ptr<Body>>* bodies;       // 72
-    std::size_t currSize;                              // 80
-    shared_ptr<Interaction> empty;                     // 88
-    std::vector<shared_ptr<Interaction>> interaction;  // 104
-    bool dirty;                                        // 128
-    std::mutex drawloopmutex;                          // 136
-    bool serializeSorted;                              // 176
-    long iterColliderLastRun;                          // 184
+    std::vector<shared_ptr<Interaction>> linIntrs;    // 24: all interactions, in no order
+    std::vector<shared_ptr<Interaction>> sortedIntrs; // 48
+    const std::vector<shared_ptr<Body>>* bodies;      // 72
+    std::size_t currSize;                             // 80
+    shared_ptr<Interaction> empty;                    // 88
+    std::vector<shared_ptr<Interaction>> interaction; // 104
+    bool dirty;                                       // 128
+    std::mutex drawloopmutex;                         // 136
+    bool serializeSorted;                             // 176
+    long iterColliderLastRun;                         // 184
 
     // The interaction of the pair, or an empty pointer (libyade).
     const shared_ptr<Interaction>& find(int id1, int id2);

@@ -17,7 +17,8 @@
 #pragma once
 
 #if !defined(EIGEN_DONT_ALIGN) || !defined(EIGEN_DONT_VECTORIZE)
-#error "hmsph must be compiled with YADE's Eigen configuration (EIGEN_DONT_ALIGN, EIGEN_DONT_VECTORIZE); see cmake/YadeDefines.cmake"
+#error \
+    "hmsph must be compiled with YADE's Eigen configuration (EIGEN_DONT_ALIGN, EIGEN_DONT_VECTORIZE); see cmake/YadeDefines.cmake"
 #endif
 
 #include <Eigen/Core>
@@ -33,16 +34,18 @@
 
 namespace hmsph {
 namespace abi {
-    // Storage standing in for a YADE member the plugin never reads or writes.
-    template <std::size_t Bytes, std::size_t Align = 8> struct alignas(Align) Opaque {
-        unsigned char bytes[Bytes];
-    };
+// Storage standing in for a YADE member the plugin never reads or writes.
+template <std::size_t Bytes, std::size_t Align = 8>
+struct alignas(Align) Opaque {
+    unsigned char bytes[Bytes];
+};
 } // namespace abi
 } // namespace hmsph
 
 // YADE's singleton template lives in the global namespace; instance() is emitted
 // by libyade for every singleton it uses.
-template <class T> class Singleton {
+template <class T>
+class Singleton {
 protected:
     static T* self;
 
@@ -61,7 +64,8 @@ using Matrix3r = Eigen::Matrix<Real, 3, 3>;
 using Quaternionr = Eigen::Quaternion<Real>;
 
 // Position and orientation, 56 bytes.
-template <class Scalar> class Se3 {
+template <class Scalar>
+class Se3 {
 public:
     Eigen::Matrix<Scalar, 3, 1> position;
     Eigen::Quaternion<Scalar> orientation;
@@ -81,7 +85,8 @@ public:
     // libyade writes and reads the data of every YADE base class with its own
     // serializer singletons (exported as unique symbols), so this template is never
     // instantiated for real work; hmsph's classes serialize only their own members.
-    template <class Archive> void serialize(Archive&, unsigned int) {}
+    template <class Archive>
+    void serialize(Archive&, unsigned int) {}
 
     Serializable() = default;
     ~Serializable() override;
@@ -107,32 +112,27 @@ class Indexable {
 public:
     Indexable() = default;
     virtual void incrementMaxCurrentlyUsedClassIndexOfKin() { notOverridden(); }
-    virtual int& modifyClassIndex()
-    {
+    virtual int& modifyClassIndex() {
         notOverridden();
         return unusedIndex();
     }
     virtual ~Indexable() = default;
-    virtual const int& getClassIndex() const
-    {
+    virtual const int& getClassIndex() const {
         notOverridden();
         return unusedIndex();
     }
-    virtual const int& getBaseClassIndex(int) const
-    {
+    virtual const int& getBaseClassIndex(int) const {
         notOverridden();
         return unusedIndex();
     }
-    virtual const int& getMaxCurrentlyUsedClassIndexOfKin() const
-    {
+    virtual const int& getMaxCurrentlyUsedClassIndexOfKin() const {
         notOverridden();
         return unusedIndex();
     }
 
     // Gives the dynamic class its dispatch index the first time an object of it is
     // built: one past the largest index used so far in its family.
-    void createIndex()
-    {
+    void createIndex() {
         int& index = modifyClassIndex();
         if (index != -1) return;
         index = getMaxCurrentlyUsedClassIndexOfKin() + 1;
@@ -141,8 +141,7 @@ public:
 
 private:
     [[noreturn]] static void notOverridden();
-    static int& unusedIndex()
-    {
+    static int& unusedIndex() {
         static int none = -1;
         return none;
     }

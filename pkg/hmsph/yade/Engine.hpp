@@ -14,12 +14,12 @@ struct TimingInfo {
 
 class Engine : public Serializable {
 public:
-    Scene* scene;                      // 24: set by the scene before every action()
-    TimingInfo timingInfo;             // 32
+    Scene* scene;                          // 24: set by the scene before every action()
+    TimingInfo timingInfo;                 // 32
     shared_ptr<TimingDeltas> timingDeltas; // 48
-    bool dead;                         // 64: skipped by the engine loop when true
-    int ompThreads;                    // 68: threads for this engine, -1 = all
-    std::string label;                 // 72
+    bool dead;                             // 64: skipped by the engine loop when true
+    int ompThreads;                        // 68: threads for this engine, -1 = all
+    std::string label;                     // 72
 
     Engine(); // libyade
     HMSPH_ABI_SERIALIZABLE_SLOTS(Engine)

@@ -37,7 +37,8 @@ public:
 
 // The multimethod call interface: one go() and one goReverse() for each arity 1..7;
 // a dispatcher calls the one matching the length of ArgumentTypeList.
-template <class ResultType, class ArgumentTypeList> class FunctorWrapper {
+template <class ResultType, class ArgumentTypeList>
+class FunctorWrapper {
 public:
     using Parm1 = typename boost::mpl::at_c<ArgumentTypeList, 0>::type;
     using Parm2 = typename boost::mpl::at_c<ArgumentTypeList, 1>::type;
@@ -66,10 +67,9 @@ public:
     virtual ResultType goReverse(Parm1, Parm2, Parm3, Parm4, Parm5, Parm6, Parm7) { return wrongArity(7); }
 
 private:
-    [[noreturn]] static ResultType wrongArity(int n)
-    {
-        throw std::logic_error("hmsph: a functor was called with " + std::to_string(n)
-                               + " arguments, but does not override go() for that arity");
+    [[noreturn]] static ResultType wrongArity(int n) {
+        throw std::logic_error("hmsph: a functor was called with " + std::to_string(n) +
+                               " arguments, but does not override go() for that arity");
     }
 };
 
@@ -80,8 +80,7 @@ public:
     using ArgumentTypes = ArgumentTypes_;
     std::vector<std::string> getFunctorTypes() const override { return {get1DFunctorType1()}; }
     // The name of the class this functor dispatches on (slot 15).
-    virtual std::string get1DFunctorType1() const
-    {
+    virtual std::string get1DFunctorType1() const {
         throw std::logic_error("hmsph: functor " + getClassName() + " does not name its dispatch type");
     }
 };
@@ -93,12 +92,10 @@ public:
     using ArgumentTypes = ArgumentTypes_;
     std::vector<std::string> getFunctorTypes() const override { return {get2DFunctorType1(), get2DFunctorType2()}; }
     // The names of the two classes this functor dispatches on (slots 15, 16).
-    virtual std::string get2DFunctorType1() const
-    {
+    virtual std::string get2DFunctorType1() const {
         throw std::logic_error("hmsph: functor " + getClassName() + " does not name its first dispatch type");
     }
-    virtual std::string get2DFunctorType2() const
-    {
+    virtual std::string get2DFunctorType2() const {
         throw std::logic_error("hmsph: functor " + getClassName() + " does not name its second dispatch type");
     }
 };
@@ -115,8 +112,8 @@ public:
 // Ig2: creates or updates Interaction::geom; returns false when the pair does not interact.
 class IGeomFunctor
     : public Functor2D<Shape, Shape, bool,
-                       boost::mpl::vector<const shared_ptr<Shape>&, const shared_ptr<Shape>&, const State&, const State&,
-                                          const Vector3r&, const bool&, const shared_ptr<Interaction>&>> {
+                       boost::mpl::vector<const shared_ptr<Shape>&, const shared_ptr<Shape>&, const State&,
+                                          const State&, const Vector3r&, const bool&, const shared_ptr<Interaction>&>> {
 public:
     IGeomFunctor() = default; // not exported by libyade
     HMSPH_ABI_SERIALIZABLE_SLOTS(IGeomFunctor)
@@ -124,10 +121,9 @@ public:
 };
 
 // Ip2: creates Interaction::phys from the two materials.
-class IPhysFunctor
-    : public Functor2D<Material, Material, void,
-                       boost::mpl::vector<const shared_ptr<Material>&, const shared_ptr<Material>&,
-                                          const shared_ptr<Interaction>&>> {
+class IPhysFunctor : public Functor2D<Material, Material, void,
+                                      boost::mpl::vector<const shared_ptr<Material>&, const shared_ptr<Material>&,
+                                                         const shared_ptr<Interaction>&>> {
 public:
     IPhysFunctor() = default; // not exported by libyade
     HMSPH_ABI_SERIALIZABLE_SLOTS(IPhysFunctor)

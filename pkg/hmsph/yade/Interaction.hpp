@@ -25,24 +25,24 @@ public:
 
 class Interaction : public Serializable {
 public:
-    bool isActive;                 // 24
-    struct {                       // 32: functors found for this pair, cached by InteractionLoop
+    bool isActive; // 24
+    struct {       // 32: functors found for this pair, cached by InteractionLoop
         bool geomExists;
         shared_ptr<IGeomFunctor> geom;
         shared_ptr<IPhysFunctor> phys;
         shared_ptr<LawFunctor> constLaw;
     } functorCache;
-    int id1;                       // 88
-    int id2;                       // 92
-    long iterMadeReal;             // 96
-    long iterLastSeen;             // 104
-    shared_ptr<IGeom> geom;        // 112
-    shared_ptr<IPhys> phys;        // 128
-    Vector3i cellDist;             // 144
-    int linIx;                     // 156
-    long iterBorn;                 // 160
+    int id1;                // 88
+    int id2;                // 92
+    long iterMadeReal;      // 96
+    long iterLastSeen;      // 104
+    shared_ptr<IGeom> geom; // 112
+    shared_ptr<IPhys> phys; // 128
+    Vector3i cellDist;      // 144
+    int linIx;              // 156
+    long iterBorn;          // 160
 
-    Interaction();               // libyade
+    Interaction();                 // libyade
     Interaction(int id1, int id2); // libyade
     bool isReal() const { return geom && phys; }
     ~Interaction() override;

@@ -9,11 +9,11 @@ class InternalForceFunctor;
 
 class Shape : public Serializable, public Indexable {
 public:
-    shared_ptr<BoundFunctor> boundFunctor;                  // 32: cached Bo1 functor of this shape
-    shared_ptr<InternalForceFunctor> internalforcefunctor;  // 48
-    Vector3r color {1, 1, 1};                               // 64
-    bool wire = false;                                      // 88
-    bool highlight = false;                                 // 89
+    shared_ptr<BoundFunctor> boundFunctor;                 // 32: cached Bo1 functor of this shape
+    shared_ptr<InternalForceFunctor> internalforcefunctor; // 48
+    Vector3r color{1, 1, 1};                               // 64
+    bool wire = false;                                     // 88
+    bool highlight = false;                                // 89
 
     Shape() = default; // not exported by libyade: YADE's defaults are the initialisers above
     HMSPH_ABI_SERIALIZABLE_SLOTS(Shape)

@@ -11,20 +11,20 @@ public:
     static constexpr unsigned DOF_ALL = 63;
     static constexpr unsigned DOF_XYZ = 7;
 
-    Vector3r& pos;             // 32: refers to se3.position
-    Quaternionr& ori;          // 40: refers to se3.orientation
-    std::mutex updateMutex;    // 48
-    Se3r se3;                  // 88
-    Vector3r vel;              // 144 [m/s]
-    Real mass;                 // 168 [kg]
-    Vector3r angVel;           // 176 [rad/s]
-    Vector3r angMom;           // 200
-    Vector3r inertia;          // 224 [kg m^2]
-    Vector3r refPos;           // 248 [m]
-    Quaternionr refOri;        // 272
-    unsigned blockedDOFs;      // 304
-    bool isDamped;             // 308
-    Real densityScaling;       // 312
+    Vector3r& pos;          // 32: refers to se3.position
+    Quaternionr& ori;       // 40: refers to se3.orientation
+    std::mutex updateMutex; // 48
+    Se3r se3;               // 88
+    Vector3r vel;           // 144 [m/s]
+    Real mass;              // 168 [kg]
+    Vector3r angVel;        // 176 [rad/s]
+    Vector3r angMom;        // 200
+    Vector3r inertia;       // 224 [kg m^2]
+    Vector3r refPos;        // 248 [m]
+    Quaternionr refOri;     // 272
+    unsigned blockedDOFs;   // 304
+    bool isDamped;          // 308
+    Real densityScaling;    // 312
 
     State(); // libyade: everything zero, identity orientation, isDamped true
     HMSPH_ABI_SERIALIZABLE_SLOTS(State)
