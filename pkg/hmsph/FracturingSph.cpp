@@ -43,19 +43,13 @@ void Bo1_SphParticle_Aabb::go(const shared_ptr<Shape>& shape, shared_ptr<Bound>&
 // ---------------------------------------------------------------- FracturingSphMat
 FracturingSphMat::FracturingSphMat() {
     createIndex();
-    // Werribee clay at 80 % gravimetric water content (method.md section 5): the
-    // empirical laws for E, G_I and sigma_t; a saturated slurry's density.
-    const hmsph::MaterialParameters w = hmsph::werribee_clay(80.0);
-    young = w.young_modulus;
-    poisson = w.poisson_ratio;
-    frictionAngle = w.friction_angle_rad;
-    tensileStrength = w.tensile_strength;
-    cohesion = w.cohesion;
-    fractureEnergyI = w.fracture_energy_I;
-    fractureEnergyII = w.fracture_energy_II;
-    crackPenalty = w.crack_penalty;
-    const Real water = 0.8, gs = 2.7;
-    density = 1000.0 * (1 + water) / (water + 1 / gs);
+    // FrictMat's and Material's attributes: the default clay, with a saturated slurry's
+    // density at its water content.
+    const hmsph::MaterialParameters& clay = defaultClay();
+    young = clay.young_modulus;
+    poisson = clay.poisson_ratio;
+    frictionAngle = clay.friction_angle_rad;
+    density = hmsph::slurry_density(hmsph::kWerribeeSampleGwc, hmsph::kWerribeeSolidsGravity);
 }
 
 void FracturingSphMat::postLoad() {

@@ -63,19 +63,27 @@ public:
 // ---------------------------------------------------------------------------------
 class FracturingSphState;
 
+// The default clay of FracturingSphMat, defined once: Werribee clay as the samples are
+// prepared (hmsph::werribee_clay at hmsph::kWerribeeSampleGwc).
+inline const hmsph::MaterialParameters& defaultClay() {
+    static const hmsph::MaterialParameters clay = hmsph::werribee_clay(hmsph::kWerribeeSampleGwc);
+    return clay;
+}
+
 class FracturingSphMat : public FrictMat {
 public:
-    // young, poisson, density and frictionAngle (the crack's, radians) come from FrictMat.
-    Real tensileStrength = 742.0;         // sigma_t [Pa]
-    Real cohesion = 742.0;                // C [Pa]
-    Real fractureEnergyI = 0.0241;        // G_I [N/m]
-    Real fractureEnergyII = 0.0241;       // G_II [N/m]
-    Real crackPenalty = 1e3;              // kappa [-]
-    Real effectiveSizeRatio = 2.0;        // H = ratio x smoothing length
-    std::string kernel = "CubicSpline";   // or "WendlandC2"
-    Real smoothingRatio = 1.3;            // h / dx
-    bool kernelCorrection = true;         // Bonet-Lok correction of the velocity gradient
-    Real correctionFloor = 0.25;          // smallest singular value of the moment matrix inverted
+    // young, poisson, density and frictionAngle (the crack's, radians) come from FrictMat;
+    // the constructor sets them from defaultClay() too.
+    Real tensileStrength = defaultClay().tensile_strength;    // sigma_t [Pa]
+    Real cohesion = defaultClay().cohesion;                   // C [Pa]
+    Real fractureEnergyI = defaultClay().fracture_energy_I;   // G_I [N/m]
+    Real fractureEnergyII = defaultClay().fracture_energy_II; // G_II [N/m]
+    Real crackPenalty = defaultClay().crack_penalty;          // kappa [-]
+    Real effectiveSizeRatio = 2.0;                            // H = ratio x smoothing length
+    std::string kernel = "CubicSpline";                       // or "WendlandC2"
+    Real smoothingRatio = 1.3;                                // h / dx
+    bool kernelCorrection = true;                             // Bonet-Lok correction of the velocity gradient
+    Real correctionFloor = 0.25;                              // smallest singular value of the moment matrix inverted
     Real crackCutRadius = 0.75;           // reach of a full fracture's cut across its plane, x spacing
     Real viscosityAlpha = 1.0;            // Monaghan alpha
     Real viscosityBeta = 0.0;             // Monaghan beta

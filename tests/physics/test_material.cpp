@@ -28,7 +28,7 @@ void expect_invalid(const MaterialParameters& p, const std::string& name, const 
 TEST(Material, WerribeePresetAtEightyPercent) {
     const MaterialParameters p = werribee_clay(80.0);
     EXPECT_NO_THROW(p.validate());
-    EXPECT_NEAR(p.young_modulus, 0.334e6, 0.005e6);   // method.md: about 0.33 MPa
+    EXPECT_NEAR(p.young_modulus, 0.334e6, 0.005e6);   // about 0.33 MPa at 80 %
     EXPECT_NEAR(p.fracture_energy_I, 0.0241, 0.0005); // about 0.024 N/m
     EXPECT_NEAR(p.tensile_strength, 742.0, 2.0);      // about 0.74 kPa
     EXPECT_EQ(p.cohesion, p.tensile_strength);
@@ -87,4 +87,16 @@ TEST(Material, EveryBadParameterIsNamedWithItsValue) {
     p.poisson_ratio = -0.99;
     EXPECT_NO_THROW(p.validate());
     EXPECT_THROW(werribee_clay(-1.0), std::invalid_argument);
+}
+
+TEST(Material, SlurryDensityOfASaturatedMix) {
+    // rho_w (1 + w) / (w + 1/Gs): at w = 0.8, Gs = 2.7, 1800 / (0.8 + 0.37037) = 1537.97 kg/m^3.
+    EXPECT_NEAR(slurry_density(80.0), 1537.97, 0.01);
+    EXPECT_NEAR(slurry_density(80.0, 2.7), 1800.0 / (0.8 + 1.0 / 2.7), 1e-9);
+    EXPECT_DOUBLE_EQ(slurry_density(0.0, 2.65), 2650.0); // dry solids
+    // Water only in the limit: tends to 1000 kg/m^3 as w grows.
+    EXPECT_NEAR(slurry_density(1e9), 1000.0, 0.01);
+    EXPECT_THROW(slurry_density(-1.0), std::invalid_argument);
+    EXPECT_THROW(slurry_density(80.0, 0.0), std::invalid_argument);
+    EXPECT_THROW(slurry_density(NAN), std::invalid_argument);
 }

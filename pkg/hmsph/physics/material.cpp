@@ -78,4 +78,14 @@ MaterialParameters rodriguez_disc_material() {
     return p;
 }
 
+double slurry_density(double gwc, double gs) {
+    if (!std::isfinite(gwc) || gwc < 0.0 || !std::isfinite(gs) || !(gs > 0.0)) {
+        std::ostringstream msg;
+        msg << "slurry_density: gwc = " << gwc << " % must be non-negative and gs = " << gs << " positive";
+        throw std::invalid_argument(msg.str());
+    }
+    const double w = gwc / 100.0;
+    return kWaterDensity * (1 + w) / (w + 1 / gs);
+}
+
 } // namespace hmsph

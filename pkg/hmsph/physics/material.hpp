@@ -1,4 +1,4 @@
-// Material parameters of a fracturing SPH particle (method.md sections 2-3, 5).
+// Material parameters of a fracturing SPH particle (doc/physics.md sections 2, 3 and 6).
 // SI units: Pa, m, N/m; the friction angle is stored in RADIANS.
 #pragma once
 
@@ -26,14 +26,25 @@ struct MaterialParameters {
 double degrees_to_radians(double degrees);
 double radians_to_degrees(double radians);
 
-/// Werribee clay at gravimetric water content gwc [%] (seed eqs. 10a-c, method.md 5):
+/// Werribee clay at gravimetric water content gwc [%] (the paper's eqs. 10a-c):
 /// E = 1256 exp(-0.1029 gwc) MPa, G_I = 3063 exp(-0.1469 gwc) N/m,
 /// sigma_t = 5331.9 exp(-0.111 gwc) kPa; C = sigma_t, G_II = G_I, phi = 30 deg, nu = 0.3.
 MaterialParameters werribee_clay(double gwc_percent);
 
 /// The disc material of Rodriguez et al. (2007): E = 4 MPa, nu = 0.2, sigma_t = 4 kPa,
 /// G_I = 0.4 N/m; and, as the paper gives nothing more, C = sigma_t, G_II = G_I,
-/// phi = 30 deg (method.md 5).
+/// phi = 30 deg (doc/physics.md section 6.2).
 MaterialParameters rodriguez_disc_material();
+
+/// Water content of the Werribee samples as prepared [%] (a slurry), and the specific
+/// gravity of their solids [-]: the default clay of FracturingSphMat.
+constexpr double kWerribeeSampleGwc = 80.0;
+constexpr double kWerribeeSolidsGravity = 2.7;
+constexpr double kWaterDensity = 1000.0;  ///< [kg/m^3]
+
+/// Density of a saturated slurry of gravimetric water content gwc [%] whose solids have
+/// specific gravity gs [kg/m^3]: rho_w (1 + w) / (w + 1/gs), w = gwc / 100. Throws
+/// std::invalid_argument for gwc < 0 or gs <= 0 (non-finite included).
+double slurry_density(double gwc_percent, double solids_gravity = kWerribeeSolidsGravity);
 
 } // namespace hmsph
