@@ -5,7 +5,6 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <omp.h>
@@ -217,23 +216,38 @@ void SphStressEngine::action() {
     if (particles_.empty()) return;
     const int threads = ompThreads > 0 ? std::min(ompThreads, omp_get_max_threads()) : omp_get_max_threads();
     collectPairs(threads);
-    const Real dt = scene->dt;
-    const long iter = scene->iter;
+    copyKinematics(threads);
+    velocityGradients(threads);
+    StepCounts counts = updateParticles(threads);
+    counts.severed += fractureParticles();
+    if (colorBy != "damage" && colorBy != "none") colourByField(threads);
+    nCracked = counts.cracked;
+    nActiveCracks = counts.active;
+    nFullyFractured = counts.fully;
+    nInitiations += counts.initiations;
+    nFullFractures += counts.fractures;
+    nSevered += counts.severed;
+    nSolverFailures += counts.failures;
+    maxDamage = counts.maxDamage;
+    checkStability(threads);
+}
+
+void SphStressEngine::copyKinematics(int threads) {
     const long n = particles_.size();
-
-    Real speedLimit = maxSpeed;
-    if (speedLimit <= 0) {
-        for (const auto& m : models_) speedLimit = std::max(speedLimit, 10 * m.first->pWaveSpeed());
-    }
-
-    // Phase 1: velocity gradients. Reads positions, velocities, masses and densities of
-    // neighbours, writes only the particle's own velGrad: no race.
     kinematics_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
         kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density)};
     }
+}
+
+// Velocity gradient and kernel correction of every particle; applies the pair forces.
+// Reads the neighbours' kinematics, writes only the particle's own velGrad and
+// correction: no race. Each particle's force is one contribution, summed in neighbour
+// order, so that it does not depend on the number of threads.
+void SphStressEngine::velocityGradients(int threads) {
+    const long n = particles_.size();
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
@@ -248,108 +262,91 @@ void SphStressEngine::action() {
         }
         Vector3r force = Vector3r::Zero();
         for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += neighbours_[e].force;
-        scene->forces.addForce(p.body->id, force); // one contribution per particle: exact whatever the threads
+        scene->forces.addForce(p.body->id, force);
         // L = sum_j V_j v_ji (x) (B g_j) = (sum_j V_j v_ji (x) g_j) B^T
         si.correction = p.material->kernelCorrection
                             ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
                             : Matrix3r(Matrix3r::Identity());
         si.velGrad = sum * si.correction.transpose();
     }
+}
 
-    // Phase 2: density, stress, crack, artificial stress. Writes only the particle's
-    // own state (and reads the neighbours' velocities and positions, unchanged here).
-    long cracked = 0, active = 0, fully = 0, initiations = 0, fractures = 0, severedNow = 0, failures = 0;
+namespace {
+// The crack's energy per unit crack area: work of the traction on the jump (trapezoidal
+// rule), less what the crack still stores, 1/2 t.(u - u_p). t0, u0: traction and jump
+// at the start of the step.
+void accountCrackEnergy(FracturingSphState& s, const hmsph::UpdateResult& r, const Vector3r& t0, const Vector3r& u0) {
+    if (r.fully_fractured) {
+        s.crackWork += 0.5 * t0.dot(r.fracture_jump - u0); // traction 0 at D = 1
+        s.fractureEnergy += s.crackWork;
+        s.crackWork = 0;
+    } else if (s.crackActive) {
+        s.crackWork += 0.5 * (t0 + s.crackTraction()).dot(s.jump - u0);
+    }
+    s.dissipation = s.fractureEnergy +
+                    (s.crackActive ? s.crackWork - 0.5 * s.crackTraction().dot(s.jump - s.plasticJump) : Real(0));
+}
+} // namespace
+
+// A virtual particle: fixed, elastic, never cracks, takes no shrinkage.
+void SphStressEngine::updateBoundaryParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const {
+    FracturingSphState& s = *p.state;
+    const hmsph::FracturingModel& model = *models_.find(p.material)->second;
+    s.stress = hmsph::rotate_tensor(hmsph::incremental_rotation(spinDt), s.stress) + model.elasticity().stress(rateDt);
+}
+
+// A real particle: shrinkage, stress and crack through the physics core, crack energy,
+// counters. Returns the core's result.
+hmsph::UpdateResult SphStressEngine::updateRealParticle(const Particle& p, const Matrix3r& rateDt,
+                                                        const Matrix3r& spinDt) const {
+    FracturingSphState& s = *p.state;
+    const hmsph::FracturingModel& model = *models_.find(p.material)->second;
+    const Real dShrink = s.shrinkageTarget - s.shrinkage;
+    s.shrinkage = s.shrinkageTarget;
+    const Vector3r t0 = s.crackTraction(), u0 = s.crackActive ? Vector3r(s.jump) : Vector3r(Vector3r::Zero());
+    hmsph::ParticleState ps = s.particleState();
+    const hmsph::UpdateResult r =
+        model.update(s.effectiveSize, hmsph::mechanical_strain_increment(rateDt, dShrink), spinDt, ps);
+    s.setParticleState(ps);
+    accountCrackEnergy(s, r, t0, u0);
+    if (!r.converged) ++s.solverFailures;
+    if (r.crack_initiated) ++s.crackInitiations;
+    s.maxDamage = std::max(s.maxDamage, s.damage);
+    if (r.fully_fractured) s.maxDamage = 1;
+    return r;
+}
+
+// Density, stress, crack and artificial stress of every particle. Writes only the
+// particle's own state; the full fractures found are handled after, in particle order
+// (fractureParticles), since they change the neighbours' states too.
+SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
+    const Real dt = scene->dt;
+    const long n = particles_.size();
+    long cracked = 0, active = 0, fully = 0, initiations = 0, fractures = 0, failures = 0;
     Real dmax = 0;
-    std::atomic<long> badBody{std::numeric_limits<long>::max()};
     const bool colour = colorBy == "damage";
-    std::vector<std::vector<std::pair<int, int>>> cutsPerThread(threads);
+    fractured_.assign(n, 0);
+    fractureNormals_.resize(n);
 #pragma omp parallel for schedule(guided) num_threads(threads) \
-        reduction(+ : cracked, active, fully, initiations, fractures, severedNow, failures) reduction(max : dmax)
+    reduction(+ : cracked, active, fully, initiations, fractures, failures) reduction(max : dmax)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
         FracturingSphState& s = *p.state;
-        const hmsph::FracturingModel& model = *models_.find(p.material)->second;
         if (!(s.rho > 0)) s.rho = p.material->density;
         const Matrix3r rate = hmsph::sym(s.velGrad);
         const Matrix3r spin = hmsph::skw(s.velGrad);
         s.rho *= std::exp(-rate.trace() * dt); // continuity, exact for a constant rate
         s.effectiveSize = p.material->effectiveSizeRatio * p.shape->smoothingLength;
         if (s.isBoundary) {
-            // fixed, elastic, never cracks, takes no shrinkage
-            s.stress = hmsph::rotate_tensor(hmsph::incremental_rotation(spin * dt), s.stress) +
-                       model.elasticity().stress(rate * dt);
+            updateBoundaryParticle(p, rate * dt, spin * dt);
         } else {
-            const Real dShrink = s.shrinkageTarget - s.shrinkage;
-            s.shrinkage = s.shrinkageTarget;
-            const Vector3r t0 = s.crackTraction(), u0 = s.crackActive ? Vector3r(s.jump) : Vector3r(Vector3r::Zero());
-            hmsph::ParticleState ps = s.particleState();
-            const hmsph::UpdateResult r =
-                model.update(s.effectiveSize, hmsph::mechanical_strain_increment(rate * dt, dShrink), spin * dt, ps);
-            s.setParticleState(ps);
-            // Energy of the crack, per unit crack area: work of the traction on the jump
-            // (trapezoidal rule), less what the crack still stores, 1/2 t.(u - u_p).
-            if (r.fully_fractured) {
-                s.crackWork += 0.5 * t0.dot(r.fracture_jump - u0); // traction 0 at D = 1
-                s.fractureEnergy += s.crackWork;
-                s.crackWork = 0;
-            } else if (s.crackActive) {
-                s.crackWork += 0.5 * (t0 + s.crackTraction()).dot(s.jump - u0);
-            }
-            s.dissipation =
-                s.fractureEnergy +
-                (s.crackActive ? s.crackWork - 0.5 * s.crackTraction().dot(s.jump - s.plasticJump) : Real(0));
-            if (!r.converged) {
-                ++s.solverFailures;
-                ++failures;
-            }
-            if (r.crack_initiated) {
-                ++s.crackInitiations;
-                ++initiations;
-            }
-            s.maxDamage = std::max(s.maxDamage, s.damage);
+            const hmsph::UpdateResult r = updateRealParticle(p, rate * dt, spin * dt);
+            if (!r.converged) ++failures;
+            if (r.crack_initiated) ++initiations;
             if (r.fully_fractured) {
                 ++fractures;
-                s.maxDamage = 1;
-                s.lastFractureNormal = r.fracture_normal;
-                // The particle joins the side it moves towards (relative to its
-                // neighbourhood); pairs strictly on the other side are cut for good.
-                Vector3r meanVel = Vector3r::Zero();
-                const long first = rowStart_[k], last = rowStart_[k + 1];
-                for (long e = first; e < last; ++e) meanVel += kinematics_[neighbours_[e].k].vel;
-                if (last > first) meanVel /= Real(last - first);
-                const int side = hmsph::fracture_side(s.vel - meanVel, r.fracture_normal);
-                s.joinedSide = side;
-                const Vector3r joined = side * r.fracture_normal;
-                for (long e = first; e < last; ++e) {
-                    const Particle& q = particles_[neighbours_[e].k];
-                    // a neighbour on the far side; or one that broke along the same crack and
-                    // joined the other side (else the two halves stay tied in the crack plane)
-                    const bool farSide = hmsph::severs_interaction(q.state->pos - s.pos, r.fracture_normal, side);
-                    const bool otherHalf = q.state->joinedSide != 0 &&
-                                           q.state->joinedSide * q.state->lastFractureNormal.dot(joined) < -0.5;
-                    if ((farSide || otherHalf) && insertSorted(s.severed, q.body->id)) ++severedNow;
-                }
-                // The crack plane also cuts the pairs of neighbours on its two sides whose
-                // segment crosses it near the particle: the macro-crack then separates the
-                // two sides, instead of being bridged by pairs that span it.
-                const Real reach = p.material->crackCutRadius * p.shape->spacing;
-                auto& cuts = cutsPerThread[omp_get_thread_num()];
-                for (long a = first; a < last; ++a) {
-                    const Particle& qa = particles_[neighbours_[a].k];
-                    const Vector3r xa = qa.state->pos - s.pos;
-                    const int sideA = hmsph::neighbour_side(xa, r.fracture_normal);
-                    if (sideA == 0) continue;
-                    for (long b = a + 1; b < last; ++b) {
-                        const Particle& qb = particles_[neighbours_[b].k];
-                        const Vector3r xb = qb.state->pos - s.pos;
-                        if (hmsph::neighbour_side(xb, r.fracture_normal) != -sideA) continue;
-                        if ((xb - xa).norm() >= qa.shape->smoothingLength + qb.shape->smoothingLength)
-                            continue; // not a pair
-                        const Real da = xa.dot(r.fracture_normal), db = xb.dot(r.fracture_normal);
-                        const Vector3r crossing = xa + (da / (da - db)) * (xb - xa); // on the plane
-                        if (crossing.norm() < reach) cuts.emplace_back(qa.body->id, qb.body->id);
-                    }
-                }
+                fractured_[k] = 1;
+                fractureNormals_[k] = r.fracture_normal;
             }
             if (s.maxDamage > 0) ++cracked;
             if (s.crackActive) ++active;
@@ -360,45 +357,113 @@ void SphStressEngine::action() {
             p.material->artificialStressEpsilon > 0
                 ? Matrix3r(hmsph::artificial_stress(s.stress, s.rho, p.material->artificialStressEpsilon))
                 : Matrix3r(Matrix3r::Zero());
-        if (!finite(s.stress) || !finite(s.vel) || !finite(s.pos) || !std::isfinite(s.rho) ||
-            s.vel.norm() > speedLimit) {
-            long id = p.body->id, seen = badBody.load();
-            while (id < seen && !badBody.compare_exchange_weak(seen, id)) {}
-        }
         if (colour) p.shape->color = damageColor(s);
     }
-    // Pairs cut by the fractures of this step, between two other particles: applied here,
-    // outside the parallel loop, since they change the states of those particles.
-    for (const auto& cuts : cutsPerThread) {
-        for (const auto& [a, b] : cuts) {
-            auto* sa = static_cast<FracturingSphState*>(scene->bodies->body[a]->state.get());
-            if (insertSorted(sa->severed, b)) ++severedNow;
+    StepCounts c;
+    c.cracked = cracked;
+    c.active = active;
+    c.fully = fully;
+    c.initiations = initiations;
+    c.fractures = fractures;
+    c.failures = failures;
+    c.maxDamage = dmax;
+    return c;
+}
+
+// The full fractures of this step, in particle order: each particle joins a side and its
+// pairs across the crack are cut, as are its neighbours' pairs that cross the crack plane
+// near it. Returns the number of pairs cut.
+long SphStressEngine::fractureParticles() {
+    long severedNow = 0;
+    const long n = particles_.size();
+    for (long k = 0; k < n; ++k) {
+        if (fractured_[k]) severedNow += fractureParticle(k);
+    }
+    return severedNow;
+}
+
+long SphStressEngine::fractureParticle(long k) {
+    const Particle& p = particles_[k];
+    FracturingSphState& s = *p.state;
+    const Vector3r normal = fractureNormals_[k];
+    s.lastFractureNormal = normal;
+    const long first = rowStart_[k], last = rowStart_[k + 1];
+    long severedNow = 0;
+    // The particle joins the side it moves towards (relative to its neighbourhood);
+    // pairs strictly on the other side are cut for good.
+    Vector3r meanVel = Vector3r::Zero();
+    for (long e = first; e < last; ++e) meanVel += kinematics_[neighbours_[e].k].vel;
+    if (last > first) meanVel /= Real(last - first);
+    const int side = hmsph::fracture_side(s.vel - meanVel, normal);
+    s.joinedSide = side;
+    const Vector3r joined = side * normal;
+    for (long e = first; e < last; ++e) {
+        const Particle& q = particles_[neighbours_[e].k];
+        // a neighbour on the far side; or one that broke along the same crack and joined
+        // the other side (else the two halves stay tied in the crack plane)
+        const bool farSide = hmsph::severs_interaction(q.state->pos - s.pos, normal, side);
+        const bool otherHalf =
+            q.state->joinedSide != 0 && q.state->joinedSide * q.state->lastFractureNormal.dot(joined) < -0.5;
+        if ((farSide || otherHalf) && insertSorted(s.severed, q.body->id)) ++severedNow;
+    }
+    return severedNow + cutPairsAcrossPlane(k, normal);
+}
+
+// The crack plane of particle k also cuts the pairs of its neighbours on its two sides
+// whose segment crosses the plane within crackCutRadius x spacing of it: the macro-crack
+// then separates the two sides, instead of being bridged by pairs that span it.
+long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
+    const Particle& p = particles_[k];
+    const Vector3r& x = p.state->pos;
+    const Real reach = p.material->crackCutRadius * p.shape->spacing;
+    const long first = rowStart_[k], last = rowStart_[k + 1];
+    long severedNow = 0;
+    for (long a = first; a < last; ++a) {
+        const Particle& qa = particles_[neighbours_[a].k];
+        const Vector3r xa = qa.state->pos - x;
+        const int sideA = hmsph::neighbour_side(xa, normal);
+        if (sideA == 0) continue;
+        for (long b = a + 1; b < last; ++b) {
+            const Particle& qb = particles_[neighbours_[b].k];
+            const Vector3r xb = qb.state->pos - x;
+            if (hmsph::neighbour_side(xb, normal) != -sideA) continue;
+            if ((xb - xa).norm() >= qa.shape->smoothingLength + qb.shape->smoothingLength) continue; // not a pair
+            const Real da = xa.dot(normal), db = xb.dot(normal);
+            const Vector3r crossing = xa + (da / (da - db)) * (xb - xa); // on the plane
+            if (crossing.norm() < reach && insertSorted(qa.state->severed, qb.body->id)) ++severedNow;
         }
     }
-    if (colorBy != "damage" && colorBy != "none") colourByField(threads);
-    nCracked = cracked;
-    nActiveCracks = active;
-    nFullyFractured = fully;
-    nInitiations += initiations;
-    nFullFractures += fractures;
-    nSevered += severedNow;
-    nSolverFailures += failures;
-    maxDamage = dmax;
+    return severedNow;
+}
 
-    if (badBody.load() != std::numeric_limits<long>::max()) {
-        const Body& b = *scene->bodies->body[badBody.load()];
-        const auto& s = static_cast<const FracturingSphState&>(*b.state);
-        std::ostringstream m;
-        m << "SphStressEngine: the run is unstable at iteration " << iter << ", body #" << b.id << ": ";
-        if (!finite(s.stress) || !std::isfinite(s.rho))
-            m << "its stress or density is not finite";
-        else if (!finite(s.vel) || !finite(s.pos))
-            m << "its velocity or position is not finite";
-        else
-            m << "its speed " << s.vel.norm() << " m/s exceeds maxSpeed " << speedLimit << " m/s";
-        m << " (time step " << dt << " s too large? use SphTimeStepper). The simulation was stopped.";
-        throw std::runtime_error(m.str());
+// Stops the run, naming the body (the lowest id) and the iteration, if a particle's
+// stress, density, velocity or position is not finite or its speed exceeds maxSpeed.
+void SphStressEngine::checkStability(int threads) const {
+    Real speedLimit = maxSpeed;
+    if (speedLimit <= 0) {
+        for (const auto& m : models_) speedLimit = std::max(speedLimit, 10 * m.first->pWaveSpeed());
     }
+    const long n = particles_.size();
+    long bad = std::numeric_limits<long>::max();
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : bad)
+    for (long k = 0; k < n; ++k) {
+        const FracturingSphState& s = *particles_[k].state;
+        if (!finite(s.stress) || !finite(s.vel) || !finite(s.pos) || !std::isfinite(s.rho) || s.vel.norm() > speedLimit)
+            bad = std::min(bad, long(particles_[k].body->id));
+    }
+    if (bad == std::numeric_limits<long>::max()) return;
+    const Body& b = *scene->bodies->body[bad];
+    const auto& s = static_cast<const FracturingSphState&>(*b.state);
+    std::ostringstream m;
+    m << "SphStressEngine: the run is unstable at iteration " << scene->iter << ", body #" << b.id << ": ";
+    if (!finite(s.stress) || !std::isfinite(s.rho))
+        m << "its stress or density is not finite";
+    else if (!finite(s.vel) || !finite(s.pos))
+        m << "its velocity or position is not finite";
+    else
+        m << "its speed " << s.vel.norm() << " m/s exceeds maxSpeed " << speedLimit << " m/s";
+    m << " (time step " << scene->dt << " s too large? use SphTimeStepper). The simulation was stopped.";
+    throw std::runtime_error(m.str());
 }
 
 void SphStressEngine::colourByField(int threads) {

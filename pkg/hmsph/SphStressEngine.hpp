@@ -102,9 +102,26 @@ private:
     void collectPairs(int threads); // at most `threads` OpenMP threads
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
+    std::vector<char> fractured_;           // particles that fractured fully in this step
+    std::vector<Vector3r> fractureNormals_; // and the normals of their cracks
+
+    // The steps of action(), in order.
     void collectParticles();
-    void colourByField(int threads);
     void buildModels();
+    void copyKinematics(int threads);
+    void velocityGradients(int threads);
+    struct StepCounts {
+        long cracked = 0, active = 0, fully = 0, initiations = 0, fractures = 0, severed = 0, failures = 0;
+        Real maxDamage = 0;
+    };
+    StepCounts updateParticles(int threads);
+    void updateBoundaryParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const;
+    hmsph::UpdateResult updateRealParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const;
+    long fractureParticles();
+    long fractureParticle(long k);
+    long cutPairsAcrossPlane(long k, const Vector3r& normal);
+    void colourByField(int threads);
+    void checkStability(int threads) const;
 };
 
 } // namespace yade
