@@ -99,6 +99,145 @@ bool solve3(const Matrix3& m, const Vector3& b, Vector3& x) {
     return x.allFinite();
 }
 
+// Traction continuity (eq. 5) with the bulk stress of eq. 8, in the crack frame, for the
+// jump increment du of one step:
+//     r(du) = t_tr - A du / H - t(u0 + du) = 0,   A = n.D_o.n = diag(M, G, G),
+// t the crack law's traction. Newton with the crack law's tangent, steps cut at the
+// open/closed kink and backtracked on |r|.
+class TractionContinuity {
+public:
+    TractionContinuity(const CohesiveLaw& law, const IsotropicElasticity& bulk, double h, const CrackState& crack,
+                       const Vector3& t_tr, const MaterialParameters& p)
+        : law_(law),
+          t_tr_(t_tr),
+          a_(bulk.p_wave() / h, bulk.shear / h, bulk.shear / h),
+          u0_(crack.jump),
+          up0_(crack.plastic_jump),
+          q0_(crack.accumulated_plastic_jump),
+          secant_((1.0 - crack.damage) * law.stiffness()),
+          // Residual scale: the larger of the tractions and the tensile strength. Near a
+          // zero traction a purely relative measure would ask for more than the round-off
+          // of t = (1 - D) k0 (u - u^p) allows (~eps k0 |u|); 1e-10 sigma_t is far below
+          // anything physical.
+          floor_(p.tensile_strength),
+          t_tr_norm_(t_tr.norm()),
+          tolerance_(p.solver_tolerance),
+          max_iterations_(p.solver_max_iterations) {}
+
+    // Solves from the better of du = 0 and the coupled elastic predictor; if that fails,
+    // from the traction-free crack. True if converged.
+    bool solve() {
+        start_elastic();
+        bool ok = newton();
+        if (!ok) {
+            // Second start: the traction-free crack, du = H A^-1 t_tr. It is the solution
+            // when the step breaks the particle completely, which is what happens beyond
+            // the snap-back size (H > M u_nc / sigma_t), where the first start finds no root.
+            const int first = it_;
+            it_ = 0;
+            du_ = t_tr_.cwiseQuotient(a_);
+            evaluate(du_, cl_, r_);
+            rel_ = relative(r_, cl_);
+            ok = newton();
+            it_ += first;
+        }
+        return ok;
+    }
+
+    const Vector3& jump_increment() const { return du_; }
+    const CrackLawResult& crack_law() const { return cl_; }
+    int iterations() const { return it_; }
+    double residual() const { return rel_; }
+
+private:
+    void evaluate(const Vector3& du, CrackLawResult& c, Vector3& r) const {
+        c = law_.evaluate(u0_ + du, up0_, q0_);
+        r = t_tr_ - a_.cwiseProduct(du) - c.traction;
+    }
+    double relative(const Vector3& r, const CrackLawResult& c) const {
+        return r.norm() / std::max(std::max(t_tr_norm_, c.traction.norm()), floor_);
+    }
+
+    // The better of du = 0 and the coupled elastic predictor, the exact solution if the
+    // crack stays elastic (crack secant (1 - D) k0 in series with the bulk).
+    void start_elastic() {
+        du_.setZero();
+        evaluate(du_, cl_, r_);
+        const Vector3 e0 = u0_ - up0_;
+        const Vector3 du_el = (t_tr_ - secant_ * e0).cwiseQuotient(a_ + Vector3::Constant(secant_));
+        CrackLawResult cl_el;
+        Vector3 r_el;
+        evaluate(du_el, cl_el, r_el);
+        if (r_el.norm() < r_.norm()) {
+            du_ = du_el;
+            cl_ = cl_el;
+            r_ = r_el;
+        }
+        rel_ = relative(r_, cl_);
+    }
+
+    // Newton from du_ (in/out); true if converged.
+    bool newton() {
+        while (!(rel_ <= tolerance_) && it_ < max_iterations_) {
+            Matrix3 jac = cl_.tangent;
+            jac.diagonal() += a_;
+            Vector3 delta;
+            if (!solve3(jac, r_, delta)) { // singular tangent: use the elastic secant
+                delta = r_.cwiseQuotient(a_ + Vector3::Constant(secant_));
+            }
+            double lambda = kink_cut(delta);
+            // Backtracking on |r|: the (cut) Newton step unless it increases the residual.
+            Vector3 du_new = du_, r_new;
+            CrackLawResult cl_new;
+            for (int ls = 0; ls < 8; ++ls) {
+                du_new = du_ + lambda * delta;
+                evaluate(du_new, cl_new, r_new);
+                if (r_new.norm() < r_.norm()) break;
+                lambda *= 0.5;
+            }
+            ++it_;
+            du_ = du_new;
+            cl_ = cl_new;
+            r_ = r_new;
+            rel_ = relative(r_, cl_);
+        }
+        return rel_ <= tolerance_ && du_.allFinite() && cl_.traction.allFinite();
+    }
+
+    // A step that opens a closed crack or closes an open one (sign change of the normal
+    // elastic jump e_n = u_n - u^p_n) is cut just across the kink: the tangents of the
+    // two sides differ by orders of magnitude (penalty vs softening) and full steps
+    // across would cycle. Returns the step length factor.
+    double kink_cut(const Vector3& delta) const {
+        const double e_n = u0_(0) + du_(0) - up0_(0);
+        const double e_n_new = e_n + delta(0);
+        if (e_n != 0.0 && (e_n > 0.0) != (e_n_new > 0.0)) return std::min(1.0, (1.0 + 1e-6) * e_n / (e_n - e_n_new));
+        return 1.0;
+    }
+
+    const CohesiveLaw& law_;
+    const Vector3 t_tr_, a_, u0_, up0_;
+    const double q0_, secant_, floor_, t_tr_norm_, tolerance_;
+    const int max_iterations_;
+    Vector3 du_ = Vector3::Zero(), r_ = Vector3::Zero();
+    CrackLawResult cl_;
+    double rel_ = 0.0;
+    int it_ = 0;
+};
+
+// The crack frame turned with the material by the incremental rotation.
+CrackState rotated(const CrackState& c, const Matrix3& rot) {
+    CrackState out = c;
+    if (!c.active) return out;
+    const Vector3 n = (rot * c.normal).normalized();
+    Vector3 s1 = rot * c.tangent1;
+    s1 = (s1 - s1.dot(n) * n).normalized();
+    out.normal = n;
+    out.tangent1 = s1;
+    out.tangent2 = n.cross(s1);
+    return out;
+}
+
 } // namespace
 
 UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matrix3& d_spin,
@@ -118,15 +257,7 @@ UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matri
     // 1. Jaumann: rotate the stress and the crack frame with the material.
     const Matrix3 rot = incremental_rotation(d_spin);
     const Matrix3 sigma0 = sym(rotate_tensor(rot, state.stress));
-    CrackState crack = state.crack;
-    if (crack.active) {
-        const Vector3 n = (rot * crack.normal).normalized();
-        Vector3 s1 = rot * crack.tangent1;
-        s1 = (s1 - s1.dot(n) * n).normalized();
-        crack.normal = n;
-        crack.tangent1 = s1;
-        crack.tangent2 = n.cross(s1);
-    }
+    CrackState crack = rotated(state.crack, rot);
 
     // 2. Elastic trial.
     const Matrix3 sigma_tr = sigma0 + d_.stress(sym(d_eps));
@@ -139,109 +270,20 @@ UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matri
         return res;
     }
     const CohesiveLaw law = law_.resized(h);
-    if (initiated) { // open the crack at the start of the step (method.md 2)
+    if (initiated) { // open the crack at the start of the step
         ParticleState start{sigma0, crack};
         initiate_crack(start, n_init, law.stiffness());
         crack = start.crack;
     }
 
-    // 4. Traction continuity (eq. 5) with the bulk stress of eq. 8, in the crack frame:
-    //      r(du) = t_tr - A du / H - t(u0 + du) = 0,   A = n.D_o.n = diag(M, G, G).
+    // 4. Traction continuity for the jump increment.
     const Matrix3 frame = crack.frame();
     const Vector3 n = crack.normal;
-    const Vector3 t_tr = frame.transpose() * (sigma_tr * n);
-    const Vector3 a(d_.p_wave() / h, d_.shear / h, d_.shear / h);
-    const Vector3 u0 = crack.jump;
-    // Residual scale: the larger of the tractions and the tensile strength. Near a zero
-    // traction a purely relative measure would ask for more than the round-off of
-    // t = (1 - D) k0 (u - u^p) allows (~eps k0 |u|); 1e-10 sigma_t is far below anything
-    // physical.
-    const double floor = p_.tensile_strength;
-    const double t_tr_norm = t_tr.norm();
-    auto relative = [&](const Vector3& r, const CrackLawResult& c) {
-        return r.norm() / std::max(std::max(t_tr_norm, c.traction.norm()), floor);
-    };
-
-    const Vector3& up0 = crack.plastic_jump;
-    const double q0 = crack.accumulated_plastic_jump;
-    auto evaluate = [&](const Vector3& du_, CrackLawResult& c, Vector3& r_) {
-        c = law.evaluate(u0 + du_, up0, q0);
-        r_ = t_tr - a.cwiseProduct(du_) - c.traction;
-    };
-    const double secant = (1.0 - crack.damage) * law.stiffness();
-    Vector3 du, r;
-    CrackLawResult cl;
-    double rel = 0.0;
-    int it = 0;
-    // Newton from du (in/out); true if converged.
-    auto newton = [&]() {
-        while (!(rel <= p_.solver_tolerance) && it < p_.solver_max_iterations) {
-            Matrix3 jac = cl.tangent;
-            jac.diagonal() += a;
-            Vector3 delta;
-            if (!solve3(jac, r, delta)) { // singular tangent: use the elastic secant
-                delta = r.cwiseQuotient(a + Vector3::Constant(secant));
-            }
-            // A step that opens a closed crack or closes an open one (sign change of the normal
-            // elastic jump e_n = u_n - u^p_n) is cut just across the kink: the tangents of the
-            // two sides differ by orders of magnitude (penalty vs softening) and full steps
-            // across would cycle.
-            double lambda = 1.0;
-            const double e_n = u0(0) + du(0) - up0(0);
-            const double e_n_new = e_n + delta(0);
-            if (e_n != 0.0 && (e_n > 0.0) != (e_n_new > 0.0))
-                lambda = std::min(1.0, (1.0 + 1e-6) * e_n / (e_n - e_n_new));
-            // Backtracking on |r|: the (cut) Newton step unless it increases the residual.
-            Vector3 du_new = du, r_new;
-            CrackLawResult cl_new;
-            for (int ls = 0; ls < 8; ++ls) {
-                du_new = du + lambda * delta;
-                evaluate(du_new, cl_new, r_new);
-                if (r_new.norm() < r.norm()) break;
-                lambda *= 0.5;
-            }
-            ++it;
-            du = du_new;
-            cl = cl_new;
-            r = r_new;
-            rel = relative(r, cl);
-        }
-        return rel <= p_.solver_tolerance && du.allFinite() && cl.traction.allFinite();
-    };
-
-    // Start: the better of du = 0 and the coupled elastic predictor, the exact solution if
-    // the crack stays elastic (crack secant (1 - D) k0 in series with the bulk).
-    du.setZero();
-    evaluate(du, cl, r);
-    {
-        const Vector3 e0 = u0 - up0;
-        const Vector3 du_el = (t_tr - secant * e0).cwiseQuotient(a + Vector3::Constant(secant));
-        CrackLawResult cl_el;
-        Vector3 r_el;
-        evaluate(du_el, cl_el, r_el);
-        if (r_el.norm() < r.norm()) {
-            du = du_el;
-            cl = cl_el;
-            r = r_el;
-        }
-    }
-    rel = relative(r, cl);
-    bool ok = newton();
-    if (!ok) {
-        // Second start: the traction-free crack, du = H A^-1 t_tr. It is the solution when
-        // the step breaks the particle completely, which is what happens beyond the
-        // snap-back size (H > M u_nc / sigma_t), where the first start finds no root.
-        const int first = it;
-        it = 0;
-        du = t_tr.cwiseQuotient(a);
-        evaluate(du, cl, r);
-        rel = relative(r, cl);
-        ok = newton();
-        it += first;
-    }
-    res.iterations = it;
+    TractionContinuity continuity(law, d_, h, crack, frame.transpose() * (sigma_tr * n), p_);
+    const bool ok = continuity.solve();
+    const double rel = continuity.residual();
+    res.iterations = continuity.iterations();
     res.residual = std::isfinite(rel) ? rel : std::numeric_limits<double>::max();
-
     if (!ok) {
         // Failure: keep the start-of-step state (rotated), do not apply the increment.
         res.converged = false;
@@ -251,9 +293,11 @@ UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matri
     }
 
     // 5. Commit: eq. 8 for the stress, the crack law's state for the crack.
+    const Vector3& du = continuity.jump_increment();
+    const CrackLawResult& cl = continuity.crack_law();
     const Vector3 du_global = frame * du;
     state.stress = sym(sigma_tr - d_.stress_of_dyad(n, du_global) / h);
-    crack.jump = u0 + du;
+    crack.jump = crack.jump + du;
     crack.plastic_jump = cl.plastic_jump;
     crack.accumulated_plastic_jump = cl.accumulated_plastic_jump;
     crack.damage = cl.damage;
