@@ -1,4 +1,4 @@
-// Kernels and the Bonet-Lok correction (method.md section 1).
+// Kernels and the Bonet-Lok correction (doc/physics.md section 1).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

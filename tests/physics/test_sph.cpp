@@ -140,10 +140,10 @@ TEST(ArtificialViscosity, OnlyOnApproachAndDissipative) {
 TEST(TimeStep, CflOfWerribeeClay) {
     const double cp = p_wave_speed(0.33e6, 0.3, 1540.0);
     EXPECT_NEAR(cp, std::sqrt(p_wave_modulus(0.33e6, 0.3) / 1540.0), 1e-12);
-    EXPECT_NEAR(cp, 17.0, 0.1); // method.md: about 17 m/s
+    EXPECT_NEAR(cp, 17.0, 0.1); // about 17 m/s
     const double dt = cfl_time_step(0.3, 1.3 * 2e-3, cp, 0.0);
     EXPECT_NEAR(dt, 0.3 * 2.6e-3 / cp, 1e-18);
-    EXPECT_NEAR(dt, 4.6e-5, 0.1e-5); // method.md: about 4e-5 s at 2 mm
+    EXPECT_NEAR(dt, 4.6e-5, 0.1e-5); // about 4e-5 s at 2 mm
     EXPECT_LT(cfl_time_step(0.3, 2.6e-3, cp, 5.0), dt);
     EXPECT_THROW(cfl_time_step(0.0, 1e-3, cp, 0), std::invalid_argument);
     EXPECT_THROW(cfl_time_step(0.3, 0.0, cp, 0), std::invalid_argument);

@@ -1,4 +1,4 @@
-// The cohesive-frictional crack law of the seed paper, eqs. 9-13, in the crack frame
+// The cohesive-frictional crack law of the paper, eqs. 9-13 (doc/physics.md section 3), in the crack frame
 // (one normal and two shear components), with its stress-return algorithm.
 // See doc/physics.md for the derivation of every choice made here.
 //

@@ -1,5 +1,5 @@
 // Isotropic linear elasticity, the Jaumann (objective) rotation of the stress and the
-// shrinkage eigenstrain (method.md sections 1 and 5). Stress positive in tension.
+// shrinkage eigenstrain (doc/physics.md sections 1.5 and 5.1). Stress positive in tension.
 #pragma once
 
 #include "hmsph/physics/types.hpp"
@@ -38,7 +38,7 @@ double p_wave_modulus(double young, double poisson); ///< M = K + 4 G / 3
 /// Incremental rotation of the Jaumann rate for a spin increment W = skw(L) dt:
 /// the Cayley (Hughes-Winget) map Q = (I - W/2)^-1 (I + W/2), exactly orthogonal, so
 /// Q sigma Q^T keeps the principal stresses to round-off; to first order it is
-/// sigma + W sigma - sigma W (the Jaumann term of method.md section 1).
+/// sigma + W sigma - sigma W (the Jaumann term, doc/physics.md section 1.5).
 Matrix3 incremental_rotation(const Matrix3& spin_increment);
 
 /// Q sigma Q^T.
@@ -53,7 +53,7 @@ inline Matrix3 shrinkage_strain_increment(double d_eps_sh) {
 }
 
 /// The strain increment that drives the stress: total minus the eigenstrain,
-/// sym(L dt) - (d_eps_sh / 3) I (method.md section 5).
+/// sym(L dt) - (d_eps_sh / 3) I (doc/physics.md section 5.1).
 inline Matrix3 mechanical_strain_increment(const Matrix3& total_strain_increment, double d_eps_sh) {
     return total_strain_increment - shrinkage_strain_increment(d_eps_sh);
 }

@@ -1,5 +1,5 @@
-// The fracturing SPH particle: embedded-crack bridging of the seed paper, eqs. 1-8, the
-// crack initiation and the full-fracture reset of method.md sections 2 and 4.
+// The fracturing SPH particle: embedded-crack bridging of the paper, eqs. 1-8, the crack
+// initiation and the full-fracture reset (doc/physics.md sections 2 and 4).
 //
 // Usage (the YADE layer, per particle and step):
 //   FracturingModel model(material);                 // validates once; thread-safe, const
@@ -71,7 +71,7 @@ public:
     /// The crack law for effective size H (throws for H <= 0).
     CohesiveLaw cohesive_law(double effective_size) const { return law_.resized(effective_size); }
 
-    /// One step of the particle (updated Lagrangian, method.md 1-4):
+    /// One step of the particle (updated Lagrangian, doc/physics.md sections 1-4):
     ///  1. Jaumann rotation of sigma and of the crack frame by the spin increment W;
     ///  2. elastic trial sigma_tr = sigma + D_o : d_eps;
     ///  3. intact: if the crack criterion holds (initiation_normal), stop; otherwise open a
@@ -112,7 +112,7 @@ UpdateResult update_particle(const MaterialParameters& material, double effectiv
 /// traction continuity holds at once (no kappa-dependent stress drop at initiation).
 void initiate_crack(ParticleState& state, const Vector3& normal, double crack_stiffness);
 
-/// The particle's part of the full fracture (method.md 4): sigma <- P sigma P with
+/// The particle's part of the full fracture (doc/physics.md section 4): sigma <- P sigma P with
 /// P = I - n (x) n (zero traction across the old plane, sigma n = 0; in-plane stress
 /// kept), then D = 0, jump and plastic jump 0, crack inactive, full_fractures + 1.
 void full_fracture_reset(ParticleState& state);

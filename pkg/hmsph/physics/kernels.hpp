@@ -1,4 +1,4 @@
-// SPH kernels in 3D and the Bonet-Lok kernel-gradient correction (method.md section 1).
+// SPH kernels in 3D and the Bonet-Lok kernel-gradient correction (doc/physics.md section 1).
 //
 // Conventions
 //   r_ij = x_i - x_j,  r = |r_ij|,  q = r / h.

@@ -1,4 +1,4 @@
-// SPH pair helpers for the momentum equation of a solid (method.md section 1), so that no
+// SPH pair helpers for the momentum equation of a solid (doc/physics.md section 1.4), so that no
 // physics sits in the YADE interaction law. Stress positive in tension.
 //
 //   dv_i/dt = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2 - Pi_ij I + (R_i + R_j) f_ij^n)
