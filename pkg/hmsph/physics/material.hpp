@@ -40,7 +40,7 @@ MaterialParameters rodriguez_disc_material();
 /// gravity of their solids [-]: the default clay of FracturingSphMat.
 constexpr double kWerribeeSampleGwc = 80.0;
 constexpr double kWerribeeSolidsGravity = 2.7;
-constexpr double kWaterDensity = 1000.0;  ///< [kg/m^3]
+constexpr double kWaterDensity = 1000.0; ///< [kg/m^3]
 
 /// Density of a saturated slurry of gravimetric water content gwc [%] whose solids have
 /// specific gravity gs [kg/m^3]: rho_w (1 + w) / (w + 1/gs), w = gwc / 100. Throws
