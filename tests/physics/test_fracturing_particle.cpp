@@ -36,16 +36,17 @@ struct ModeICurve {
     bool fractured = false;
 };
 
-ModeICurve mode_i(const MaterialParameters& p, double h, int steps_per_crack = 20000) {
+ModeICurve mode_i(const MaterialParameters& p, double h, int steps_per_crack = 20000, double strength_factor = 1.0) {
     const FracturingModel model(p);
     const CohesiveLaw law = model.cohesive_law(h);
-    const double eps_end = p.tensile_strength / model.elasticity().p_wave() + 1.2 * law.critical_jump() / h;
+    const double eps_end =
+        strength_factor * p.tensile_strength / model.elasticity().p_wave() + 1.2 * law.critical_jump() / h;
     const double de = eps_end / steps_per_crack;
     ModeICurve c;
     ParticleState s;
     double e = 0.0, sig_prev = 0.0;
     for (int i = 0; i < 2 * steps_per_crack; ++i) {
-        const UpdateResult r = model.update(h, uniaxial(de), Matrix3::Zero(), s);
+        const UpdateResult r = model.update(h, uniaxial(de), Matrix3::Zero(), s, strength_factor);
         EXPECT_TRUE(r.converged);
         e += de;
         const double sig = s.stress(0, 0);
@@ -129,6 +130,27 @@ TEST(FracturingParticle, ModeIPeakEnergyAndSizeEffectAtThreeSizes) {
     EXPECT_NEAR(slopes[0], -1.171e4, 0.005e4);
     EXPECT_NEAR(slopes[1] / slopes[0], 2.053, 0.01);
     EXPECT_NEAR(slopes[2] / slopes[1], 2.113, 0.01);
+}
+
+TEST(FracturingParticle, StrengthFactorScalesPeakAndEnergyNotTheCriticalJump) {
+    // A particle of a scattered clay: strengths and fracture energies times f, so the
+    // peak is f sigma_t, the energy per crack area f G_I, and the critical jump u_nc the
+    // material's (the softening branch ends at the same jump).
+    const MaterialParameters p = werribee();
+    const double h = 2e-3;
+    const ModeICurve base = mode_i(p, h);
+    for (double f : {0.7, 1.4}) {
+        const ModeICurve c = mode_i(p, h, 20000, f);
+        ASSERT_TRUE(c.fractured);
+        EXPECT_NEAR(c.peak, f * p.tensile_strength, 0.005 * f * p.tensile_strength) << f;
+        EXPECT_NEAR(c.work * h, f * p.fracture_energy_I, 0.01 * f * p.fracture_energy_I) << f;
+        const CohesiveLaw law = FracturingModel(p).cohesive_law(h).strengthened(f);
+        EXPECT_DOUBLE_EQ(law.critical_jump_normal(), FracturingModel(p).cohesive_law(h).critical_jump_normal());
+        EXPECT_GT(std::abs(c.peak - base.peak), 0.2 * p.tensile_strength);
+    }
+    ParticleState s;
+    EXPECT_THROW(FracturingModel(p).update(h, uniaxial(1e-4), Matrix3::Zero(), s, 0.0), std::invalid_argument);
+    EXPECT_THROW(FracturingModel(p).cohesive_law(h).strengthened(-1.0), std::invalid_argument);
 }
 
 TEST(FracturingParticle, KappaTimesTenChangesResultsBelowOnePercent) {

@@ -269,3 +269,101 @@ TEST(BoundedCorrection, EqualsTheInverseForAFullNeighbourhoodAndIsBoundedOtherwi
     EXPECT_THROW(bounded_correction_matrix(full, 0.0), std::invalid_argument);
     EXPECT_THROW(bounded_correction_matrix(full, 1.5), std::invalid_argument);
 }
+
+namespace {
+
+// Gradient at the origin particle of f(x) = c + b.x + x.Q.x/2, from the second-order
+// correction (or, if `quadratic` is false, the Bonet-Lok correction).
+Vector3 quadratic_field_gradient(const Kernel& w, const std::vector<Neighbour>& nbs, const Vector3& b, const Matrix3& q,
+                                 bool quadratic, bool* applied = nullptr) {
+    auto f = [&](const Vector3& x) { return 0.7 + b.dot(x) + 0.5 * x.dot(q * x); };
+    Matrix9 a = Matrix9::Zero();
+    Matrix3 m = Matrix3::Zero();
+    for (const auto& nb : nbs) {
+        if (nb.x.norm() == 0.0) continue;
+        const Vector3 g = w.gradient(-nb.x);
+        a += quadratic_moment_term(nb.volume, g, nb.x);
+        m += gradient_moment_term(nb.volume, nb.x, g);
+    }
+    Matrix39 rows;
+    const bool ok = quadratic_correction_rows(a, w.smoothing_length(), rows);
+    if (applied) *applied = ok;
+    const Matrix3 bl = correction_matrix(m);
+    Vector3 grad = Vector3::Zero();
+    for (const auto& nb : nbs) {
+        if (nb.x.norm() == 0.0) continue;
+        const Vector3 g = w.gradient(-nb.x);
+        const Vector3 weight = quadratic && ok ? quadratic_gradient(rows, g, nb.x) : Vector3(bl * g);
+        grad += nb.volume * (f(nb.x) - f(Vector3::Zero())) * weight;
+    }
+    return grad;
+}
+
+} // namespace
+
+TEST(QuadraticCorrection, ExactForQuadraticFieldsWhereBonetLokIsNot) {
+    const Vector3 b(0.4, -0.3, 0.2);
+    Matrix3 q;
+    q << 2.0, 0.5, -0.7, 0.5, -1.0, 0.3, -0.7, 0.3, 1.5;
+    for (KernelType t : kTypes) {
+        const double dx = 1e-3;
+        const Kernel w(t, 1.3 * dx);
+        const auto full = lattice(dx, w.support_radius());
+        const auto surface = lattice(dx, w.support_radius(), true);
+        std::vector<Neighbour> edge, corner;
+        for (const auto& nb : full) {
+            if (nb.x(1) <= 0 && nb.x(2) <= 0) edge.push_back(nb);
+            if (nb.x(0) <= 0 && nb.x(1) <= 0 && nb.x(2) <= 0) corner.push_back(nb);
+        }
+        const double scale = b.norm() + q.norm() * dx;
+        const std::vector<const std::vector<Neighbour>*> clouds = {&full, &surface, &edge, &corner};
+        for (const auto* cloud : clouds) {
+            bool applied = false;
+            const Vector3 g2 = quadratic_field_gradient(w, *cloud, b, q, true, &applied);
+            EXPECT_TRUE(applied);
+            EXPECT_LT((g2 - b).norm(), 1e-9 * scale);
+        }
+        // Bonet-Lok: exact in the full (symmetric) neighbourhood, wrong by a fraction of
+        // q dx at a free surface (the gradient of the neighbourhood's centroid).
+        EXPECT_LT((quadratic_field_gradient(w, full, b, q, false) - b).norm(), 1e-9 * scale);
+        const double surface_error = (quadratic_field_gradient(w, surface, b, q, false) - b).norm();
+        EXPECT_GT(surface_error, 0.1 * q.norm() * dx);
+    }
+}
+
+TEST(QuadraticCorrection, ReducesToBonetLokInASymmetricNeighbourhood) {
+    const double dx = 1e-3;
+    const Kernel w(KernelType::CubicSpline, 1.3 * dx);
+    const auto full = lattice(dx, w.support_radius());
+    Matrix9 a = Matrix9::Zero();
+    Matrix3 m = Matrix3::Zero();
+    for (const auto& nb : full) {
+        if (nb.x.norm() == 0.0) continue;
+        a += quadratic_moment_term(nb.volume, w.gradient(-nb.x), nb.x);
+        m += gradient_moment_term(nb.volume, nb.x, w.gradient(-nb.x));
+    }
+    Matrix39 rows;
+    ASSERT_TRUE(quadratic_correction_rows(a, w.smoothing_length(), rows));
+    const Matrix3 bl = correction_matrix(m);
+    for (const auto& nb : full) {
+        if (nb.x.norm() == 0.0) continue;
+        const Vector3 g = w.gradient(-nb.x);
+        EXPECT_LT((quadratic_gradient(rows, g, nb.x) - bl * g).norm(), 1e-9 * (bl * g).norm() + 1e-6);
+    }
+}
+
+TEST(QuadraticCorrection, RefusesADegenerateNeighbourhood) {
+    const double dx = 1e-3;
+    const Kernel w(KernelType::CubicSpline, 1.3 * dx);
+    // All neighbours on one line: no Hessian can be fitted.
+    Matrix9 a = Matrix9::Zero();
+    for (int i = 1; i <= 2; ++i)
+        for (int s : {-1, 1}) {
+            const Vector3 d(s * i * dx, 0, 0);
+            a += quadratic_moment_term(dx * dx * dx, w.gradient(-d), d);
+        }
+    Matrix39 rows = Matrix39::Constant(42.0);
+    EXPECT_FALSE(quadratic_correction_rows(a, w.smoothing_length(), rows));
+    EXPECT_EQ(rows(0, 0), 42.0); // untouched
+    EXPECT_FALSE(quadratic_correction_rows(Matrix9::Constant(std::nan("")), w.smoothing_length(), rows));
+}

@@ -170,20 +170,21 @@ TEST(CorrectedPairForce, EqualAndOppositeBitForBitAndPlainFormWithoutCorrection)
                 bj = Matrix3::Identity() + 0.2 * random_sym(rng, 1.0);
         const Matrix3 ai = artificial_stress(si, rho, 0.3), aj = artificial_stress(sj, rho, 0.3);
         const Vector3 g = w.gradient(1e-3 * Vector3(u(rng), u(rng), u(rng)));
-        const Vector3 fij = corrected_pair_force(mi, mj, Vi, Vj, si, sj, bi, bj, ai, aj, 0.3, 2.0, g);
-        const Vector3 fji = corrected_pair_force(mj, mi, Vj, Vi, sj, si, bj, bi, aj, ai, 0.3, 2.0, -g);
+        const Vector3 gij = bi * g, gji = bj * (-g); // Bonet-Lok weights of the pair
+        const Vector3 fij = corrected_pair_force(mi, mj, Vi, Vj, si, sj, gij, gji, ai, aj, 0.3, 2.0, g);
+        const Vector3 fji = corrected_pair_force(mj, mi, Vj, Vi, sj, si, gji, gij, aj, ai, 0.3, 2.0, -g);
         for (int a = 0; a < 3; ++a) ASSERT_EQ(fji(a), -fij(a));
         // B = I, equal densities: the plain symmetric form, to round-off
         const Vector3 plain = pair_force(mi, mj, rho, rho, si, sj, ai, aj, 0.3, 2.0, g);
-        const Vector3 uncorrected =
-            corrected_pair_force(mi, mj, Vi, Vj, si, sj, Matrix3::Identity(), Matrix3::Identity(), ai, aj, 0.3, 2.0, g);
+        const Vector3 uncorrected = corrected_pair_force(mi, mj, Vi, Vj, si, sj, g, -g, ai, aj, 0.3, 2.0, g);
         ASSERT_LT((plain - uncorrected).norm(), 1e-12 * plain.norm());
     }
 }
 
 TEST(CorrectedPairForce, WorkOfTheForcesIsMinusTheStressPowerOfTheCorrectedGradient) {
     // On a jittered cloud with random stresses and velocities: sum_k F_k . v_k equals
-    // -sum_i V_i sigma_i : L_i, L_i the corrected velocity gradient (exact to round-off).
+    // -sum_i V_i sigma_i : L_i, L_i the corrected velocity gradient (exact to round-off),
+    // with the Bonet-Lok weights and with the second-order weights.
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const double dx = 1e-3, rho = 1540, V = dx * dx * dx, m = rho * V;
@@ -198,28 +199,40 @@ TEST(CorrectedPairForce, WorkOfTheForcesIsMinusTheStressPowerOfTheCorrectedGradi
                 sigma.push_back(random_sym(rng, 1000));
             }
     const size_t n = x.size();
-    std::vector<Matrix3> B(n);
-    for (size_t i = 0; i < n; ++i) {
-        Matrix3 M = Matrix3::Zero();
-        for (size_t j = 0; j < n; ++j)
-            if (j != i) M += gradient_moment_term(V, x[j] - x[i], w.gradient(x[i] - x[j]));
-        B[i] = correction_matrix(M);
-    }
-    double power = 0, work = 0, scale = 0;
-    for (size_t i = 0; i < n; ++i) {
-        Matrix3 sum = Matrix3::Zero();
-        for (size_t j = 0; j < n; ++j)
-            if (j != i) sum += velocity_gradient_term(V, v[j] - v[i], w.gradient(x[i] - x[j]));
-        const Matrix3 L = sum * B[i].transpose();
-        power += V * (sigma[i].cwiseProduct(L)).sum();
-        for (size_t j = 0; j < n; ++j) {
-            if (j == i) continue;
-            const Vector3 f = corrected_pair_force(m, m, V, V, sigma[i], sigma[j], B[i], B[j], Matrix3::Zero(),
-                                                   Matrix3::Zero(), 0, 0, w.gradient(x[i] - x[j]));
-            work += f.dot(v[i]);
-            scale += f.norm() * v[i].norm();
+    for (bool second_order : {false, true}) {
+        std::vector<Matrix3> B(n);
+        std::vector<Matrix39> R(n);
+        for (size_t i = 0; i < n; ++i) {
+            Matrix3 M = Matrix3::Zero();
+            Matrix9 A = Matrix9::Zero();
+            for (size_t j = 0; j < n; ++j) {
+                if (j == i) continue;
+                M += gradient_moment_term(V, x[j] - x[i], w.gradient(x[i] - x[j]));
+                A += quadratic_moment_term(V, w.gradient(x[i] - x[j]), x[j] - x[i]);
+            }
+            B[i] = correction_matrix(M);
+            if (second_order) ASSERT_TRUE(quadratic_correction_rows(A, w.smoothing_length(), R[i]));
         }
+        // the weight of neighbour j in particle i's gradient
+        auto weight = [&](size_t i, size_t j) -> Vector3 {
+            const Vector3 g = w.gradient(x[i] - x[j]);
+            return second_order ? quadratic_gradient(R[i], g, x[j] - x[i]) : Vector3(B[i] * g);
+        };
+        double power = 0, work = 0, scale = 0;
+        for (size_t i = 0; i < n; ++i) {
+            Matrix3 L = Matrix3::Zero();
+            for (size_t j = 0; j < n; ++j)
+                if (j != i) L += velocity_gradient_term(V, v[j] - v[i], weight(i, j));
+            power += V * (sigma[i].cwiseProduct(L)).sum();
+            for (size_t j = 0; j < n; ++j) {
+                if (j == i) continue;
+                const Vector3 f = corrected_pair_force(m, m, V, V, sigma[i], sigma[j], weight(i, j), weight(j, i),
+                                                       Matrix3::Zero(), Matrix3::Zero(), 0, 0, w.gradient(x[i] - x[j]));
+                work += f.dot(v[i]);
+                scale += f.norm() * v[i].norm();
+            }
+        }
+        EXPECT_GT(std::abs(power), 1e-3 * scale);
+        EXPECT_NEAR(work, -power, 1e-12 * scale) << "second order " << second_order;
     }
-    EXPECT_GT(std::abs(power), 1e-3 * scale);
-    EXPECT_NEAR(work, -power, 1e-12 * scale);
 }

@@ -145,6 +145,18 @@ CohesiveLaw CohesiveLaw::resized(double effective_size) const {
     return law;
 }
 
+CohesiveLaw CohesiveLaw::strengthened(double factor) const {
+    if (!(factor > 0.0) || !std::isfinite(factor)) {
+        std::ostringstream msg;
+        msg << "CohesiveLaw::strengthened: the strength factor must be positive, got " << factor;
+        throw std::invalid_argument(msg.str());
+    }
+    CohesiveLaw law = *this;
+    law.st0_ *= factor;
+    law.c0_ *= factor;
+    return law;
+}
+
 double CohesiveLaw::damage(double up) const {
     return std::min(1.0, std::max(up, 0.0) / uc_);
 }

@@ -103,6 +103,11 @@ public:
     /// The same law for another effective size (only k0 changes); throws for H <= 0.
     CohesiveLaw resized(double effective_size) const;
 
+    /// The same law with strengths and fracture energies times `factor` (a particle's
+    /// scatter of strength): sigma_t^0, C^0, G_I, G_II scale together, so the critical
+    /// jumps u_nc, u_sc and k0 stay. Throws std::invalid_argument unless factor > 0.
+    CohesiveLaw strengthened(double factor) const;
+
     double effective_size() const { return h_; }         ///< H [m]
     double stiffness() const { return k0_; }             ///< k0 = kappa E / H [Pa/m]
     double tensile_strength() const { return st0_; }     ///< sigma_t^0 [Pa]

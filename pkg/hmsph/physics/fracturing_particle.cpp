@@ -14,8 +14,8 @@ FracturingModel::FracturingModel(const MaterialParameters& material)
     d_ = IsotropicElasticity::from_young_poisson(p_.young_modulus, p_.poisson_ratio);
 }
 
-bool FracturingModel::initiation_normal(const Matrix3& s, Vector3* normal) const {
-    const double st = p_.tensile_strength;
+bool FracturingModel::initiation_normal(const Matrix3& s, Vector3* normal, double strength_factor) const {
+    const double st = p_.tensile_strength * strength_factor;
     // Gershgorin: every eigenvalue lies in a disc |x - s_ii| <= sum_j!=i |s_ij|.
     const double b0 = s(0, 0) + std::abs(s(0, 1)) + std::abs(s(0, 2));
     const double b1 = s(1, 1) + std::abs(s(1, 0)) + std::abs(s(1, 2));
@@ -119,7 +119,7 @@ public:
           // zero traction a purely relative measure would ask for more than the round-off
           // of t = (1 - D) k0 (u - u^p) allows (~eps k0 |u|); 1e-10 sigma_t is far below
           // anything physical.
-          floor_(p.tensile_strength),
+          floor_(law.tensile_strength()),
           t_tr_norm_(t_tr.norm()),
           tolerance_(p.solver_tolerance),
           max_iterations_(p.solver_max_iterations) {}
@@ -240,11 +240,16 @@ CrackState rotated(const CrackState& c, const Matrix3& rot) {
 
 } // namespace
 
-UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matrix3& d_spin,
-                                     ParticleState& state) const {
+UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matrix3& d_spin, ParticleState& state,
+                                     double strength_factor) const {
     if (!(h > 0.0) || !std::isfinite(h)) {
         std::ostringstream msg;
         msg << "FracturingModel::update: effective size H must be positive, got " << h << " m";
+        throw std::invalid_argument(msg.str());
+    }
+    if (!(strength_factor > 0.0) || !std::isfinite(strength_factor)) {
+        std::ostringstream msg;
+        msg << "FracturingModel::update: the strength factor must be positive, got " << strength_factor;
         throw std::invalid_argument(msg.str());
     }
     UpdateResult res;
@@ -265,11 +270,11 @@ UpdateResult FracturingModel::update(double h, const Matrix3& d_eps, const Matri
     // 3. Intact particle: the cheap path, unless the criterion is violated.
     const bool initiated = !crack.active;
     Vector3 n_init;
-    if (initiated && !initiation_normal(sigma_tr, &n_init)) {
+    if (initiated && !initiation_normal(sigma_tr, &n_init, strength_factor)) {
         state.stress = sigma_tr;
         return res;
     }
-    const CohesiveLaw law = law_.resized(h);
+    const CohesiveLaw law = strength_factor == 1.0 ? law_.resized(h) : law_.resized(h).strengthened(strength_factor);
     if (initiated) { // open the crack at the start of the step
         ParticleState start{sigma0, crack};
         initiate_crack(start, n_init, law.stiffness());

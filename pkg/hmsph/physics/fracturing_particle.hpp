@@ -87,14 +87,16 @@ public:
     /// d_eps: mechanical strain increment sym(L dt), the eigenstrain already removed
     /// (mechanical_strain_increment); d_spin: skw(L dt). effective_size: H = V/S [m].
     /// Throws std::invalid_argument for H <= 0. Non-finite input: converged = false.
+    /// strength_factor: this particle's strengths and fracture energies over the
+    /// material's (CohesiveLaw::strengthened; 1 without scatter); throws unless > 0.
     UpdateResult update(double effective_size, const Matrix3& strain_increment, const Matrix3& spin_increment,
-                        ParticleState& state) const;
+                        ParticleState& state, double strength_factor = 1.0) const;
 
     /// Crack criterion of an intact particle: eq. 10 (undamaged) on the plane normal to
     /// the major principal stress, where t_s = 0, i.e. sigma_1 > sigma_t^0. Returns true
     /// and the normal (unit eigenvector of sigma_1) if violated. A Gershgorin bound skips
     /// the eigen-solve for stresses well inside.
-    bool initiation_normal(const Matrix3& stress, Vector3* normal = nullptr) const;
+    bool initiation_normal(const Matrix3& stress, Vector3* normal = nullptr, double strength_factor = 1.0) const;
 
 private:
     MaterialParameters p_;

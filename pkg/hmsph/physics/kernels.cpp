@@ -1,5 +1,6 @@
 #include "hmsph/physics/kernels.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <stdexcept>
 #include <string>
@@ -125,4 +126,20 @@ Matrix3 bounded_correction_matrix(const Matrix3& moment, double min_singular_val
     const Matrix3 b = svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
     return b.allFinite() ? b : Matrix3::Identity();
 }
+bool quadratic_correction_rows(const Matrix9& moment, double h, Matrix39& rows, double min_rcond) {
+    if (!moment.allFinite() || !(h > 0.0)) return false;
+    // The blocks of A scale as 1 (gradient-gradient), h (mixed) and h^2 (Hessian-Hessian).
+    // A' = D A D with D = diag(1, 1, 1, 1/h, ..., 1/h) has all blocks of order one, and
+    // A^-1 = D A'^-1 D, whose first three rows are those of A'^-1 times D.
+    Vector9 d;
+    d << 1, 1, 1, 1 / h, 1 / h, 1 / h, 1 / h, 1 / h, 1 / h;
+    const Matrix9 scaled = d.asDiagonal() * moment * d.asDiagonal();
+    const Eigen::PartialPivLU<Matrix9> lu(scaled);
+    if (!(lu.rcond() >= min_rcond)) return false;
+    const Matrix39 r = lu.inverse().topRows<3>() * d.asDiagonal();
+    if (!r.allFinite()) return false;
+    rows = r;
+    return true;
+}
+
 } // namespace hmsph

@@ -87,4 +87,60 @@ inline Matrix3 velocity_gradient_term(double V_j, const Vector3& v_ji, const Vec
     return V_j * v_ji * grad.transpose();
 }
 
+// ---------------------------------------------------------------------------------------
+// Second-order (quadratic-exact) gradient correction, for particles whose kernel support
+// is cut: free surfaces, crack faces, the edges of a sample.
+//
+// There the Bonet-Lok gradient is exact for linear fields only: for a quadratic field it
+// returns the gradient at the centroid of the one-sided neighbourhood, a fraction of a
+// spacing inside the particle. In bending the surface strain, the largest, comes out too
+// small (a beam 5 particles thick has 0.79 of its bending stiffness, 8 thick 0.90). The
+// correction here solves for the gradient and the Hessian together (Finite Particle
+// Method with kernel-gradient test functions): for every neighbour j,
+//     t_j = (g, g_x d_x, g_y d_y, g_z d_z, g_x d_y + g_y d_x, g_x d_z + g_z d_x, g_y d_z + g_z d_y)
+//     p_j = (d, d_x^2/2, d_y^2/2, d_z^2/2, d_x d_y, d_x d_z, d_y d_z),
+// with g = grad_i W_ij and d = x_j - x_i; A_i = sum_j V_j t_j (x) p_j (9 x 9), and the
+// gradient weight of neighbour j is G_j = R_i t_j with R_i the first three rows of A_i^-1:
+//     grad f_i = sum_j V_j (f_j - f_i) G_j,   exact for every quadratic field f.
+// In a symmetric neighbourhood the gradient and Hessian parts decouple and G_j = M_i^-1 g_j,
+// the Bonet-Lok gradient.
+// ---------------------------------------------------------------------------------------
+
+using Vector9 = Eigen::Matrix<double, 9, 1>;
+using Matrix9 = Eigen::Matrix<double, 9, 9>;
+using Matrix39 = Eigen::Matrix<double, 3, 9>;
+
+/// The test vector t_j of a neighbour (see above): g = grad_i W_ij, d = x_j - x_i.
+inline Vector9 quadratic_test_vector(const Vector3& g, const Vector3& d) {
+    Vector9 t;
+    t << g(0), g(1), g(2), g(0) * d(0), g(1) * d(1), g(2) * d(2), g(0) * d(1) + g(1) * d(0), g(0) * d(2) + g(2) * d(0),
+        g(1) * d(2) + g(2) * d(1);
+    return t;
+}
+
+/// The basis vector p_j of a neighbour at offset d = x_j - x_i (see above).
+inline Vector9 quadratic_basis(const Vector3& d) {
+    Vector9 p;
+    p << d(0), d(1), d(2), 0.5 * d(0) * d(0), 0.5 * d(1) * d(1), 0.5 * d(2) * d(2), d(0) * d(1), d(0) * d(2),
+        d(1) * d(2);
+    return p;
+}
+
+/// One neighbour's contribution to A_i: V_j t_j (x) p_j.
+inline Matrix9 quadratic_moment_term(double V_j, const Vector3& g, const Vector3& d) {
+    return V_j * quadratic_test_vector(g, d) * quadratic_basis(d).transpose();
+}
+
+/// R_i, the first three rows of A_i^-1, so that G_j = R_i t_j. `h` is the smoothing
+/// length, which scales A's Hessian part (for the conditioning test). Returns false, and
+/// leaves `rows` untouched, when A_i is singular or too ill-conditioned to be inverted
+/// reliably (a reciprocal condition number of the scaled matrix below min_rcond: too
+/// few neighbours, all in a plane...); the caller then uses the Bonet-Lok correction.
+bool quadratic_correction_rows(const Matrix9& moment, double h, Matrix39& rows, double min_rcond = 1e-6);
+
+/// The second-order gradient weight of a neighbour: G_j = R_i t_j.
+inline Vector3 quadratic_gradient(const Matrix39& rows, const Vector3& g, const Vector3& d) {
+    return rows * quadratic_test_vector(g, d);
+}
+
 } // namespace hmsph

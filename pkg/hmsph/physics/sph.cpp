@@ -32,14 +32,15 @@ Vector3 pair_force(double m_i, double m_j, double rho_i, double rho_j, const Mat
 }
 
 Vector3 corrected_pair_force(double m_i, double m_j, double V_i, double V_j, const Matrix3& sigma_i,
-                             const Matrix3& sigma_j, const Matrix3& correction_i, const Matrix3& correction_j,
+                             const Matrix3& sigma_j, const Vector3& G_ij, const Vector3& G_ji,
                              const Matrix3& artificial_i, const Matrix3& artificial_j, double f_n, double viscosity,
                              const Vector3& grad_W_ij) {
-    // Sums of two operands only, so that swapping i and j gives the same bits.
-    const Matrix3 stress = sigma_i * correction_i + sigma_j * correction_j;
+    // Differences and sums of two operands only, so that swapping i and j gives the
+    // negated bits.
+    const Vector3 stress = sigma_i * G_ij - sigma_j * G_ji;
     Matrix3 extra = (artificial_i + artificial_j) * f_n;
     extra.diagonal().array() -= viscosity;
-    return (V_i * V_j) * (stress * grad_W_ij) + (m_i * m_j) * (extra * grad_W_ij);
+    return (V_i * V_j) * stress + (m_i * m_j) * (extra * grad_W_ij);
 }
 
 Matrix3 artificial_stress(const Matrix3& sigma, double rho, double epsilon) {

@@ -23,18 +23,19 @@ Vector3 pair_force(double m_i, double m_j, double rho_i, double rho_j, const Mat
                    const Matrix3& artificial_i, const Matrix3& artificial_j, double f_n, double viscosity,
                    const Vector3& grad_W_ij);
 
-/// Force on particle i from particle j [N] in the kernel-gradient-corrected form
-/// (Bonet & Lok 1999), B the correction matrices of the two particles:
-///   F_ij = V_i V_j (sigma_i B_i + sigma_j B_j) grad_i W_ij
-///          + m_i m_j ((R_i + R_j) f_n - Pi_ij I) grad_i W_ij.
-/// The stress part is minus the derivative, with respect to the velocities, of the stress
-/// power sum_i V_i sigma_i : L_i computed with the corrected velocity gradient
-/// L_i = sum_j V_j (v_j - v_i) (x) B_i grad_i W_ij: the work of these forces equals
-/// minus that power exactly, and a free surface is no longer seen as softer.
-/// Antisymmetric bit for bit like pair_force; with B = I and equal densities it equals
-/// pair_force.
+/// Force on particle i from particle j [N] in the kernel-gradient-corrected form:
+///   F_ij = V_i V_j (sigma_i G_ij - sigma_j G_ji)
+///          + m_i m_j ((R_i + R_j) f_n - Pi_ij I) grad_i W_ij,
+/// G_ij the corrected gradient weight of neighbour j in particle i's velocity gradient
+/// L_i = sum_j V_j (v_j - v_i) (x) G_ij, and G_ji that of i in j's: B_i grad_i W_ij and
+/// B_j grad_j W_ji with the Bonet-Lok correction (Bonet & Lok 1999), or the second-order
+/// weights of quadratic_gradient. The stress part is minus the derivative, with respect to
+/// the velocities, of the stress power sum_i V_i sigma_i : L_i: the work of these forces
+/// equals minus that power exactly, whatever the weights, and a free surface is no longer
+/// seen as softer. Antisymmetric bit for bit like pair_force; with G_ij = -G_ji =
+/// grad_i W_ij and equal densities it equals pair_force.
 Vector3 corrected_pair_force(double m_i, double m_j, double V_i, double V_j, const Matrix3& sigma_i,
-                             const Matrix3& sigma_j, const Matrix3& correction_i, const Matrix3& correction_j,
+                             const Matrix3& sigma_j, const Vector3& G_ij, const Vector3& G_ji,
                              const Matrix3& artificial_i, const Matrix3& artificial_j, double f_n, double viscosity,
                              const Vector3& grad_W_ij);
 
