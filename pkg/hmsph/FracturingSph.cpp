@@ -25,7 +25,7 @@ void requireNonNegative(const char* cls, const char* attr, double v) {
 void SphParticle::postLoad() {
     requirePositive("SphParticle", "spacing", spacing);
     requirePositive("SphParticle", "smoothingLength", smoothingLength);
-    if (!(std::isfinite(radius) && radius > 0)) radius = spacing / 2;
+    radius = spacing / 2; // the Sphere YADE draws and exports: always half the spacing
 }
 
 void Bo1_SphParticle_Aabb::postLoad() {
@@ -65,13 +65,15 @@ void FracturingSphMat::postLoad() {
         invalid(c, "frictionAngle", "in [0, pi/2) radians, i.e. [0, 90) degrees", frictionAngle);
     requirePositive(c, "crackPenalty", crackPenalty);
     requirePositive(c, "effectiveSizeRatio", effectiveSizeRatio);
-    requirePositive(c, "smoothingRatio", smoothingRatio);
+    if (!(std::isfinite(smoothingRatio) && smoothingRatio >= 1 && smoothingRatio <= 2))
+        invalid(c, "smoothingRatio", "in [1, 2]", smoothingRatio);
     if (!(std::isfinite(correctionFloor) && correctionFloor > 0 && correctionFloor <= 1))
         invalid(c, "correctionFloor", "in (0, 1]", correctionFloor);
     requireNonNegative(c, "crackCutRadius", crackCutRadius);
     requireNonNegative(c, "viscosityAlpha", viscosityAlpha);
     requireNonNegative(c, "viscosityBeta", viscosityBeta);
     requireNonNegative(c, "artificialStressEpsilon", artificialStressEpsilon);
+    requireNonNegative(c, "hourglassControl", hourglassControl);
     requirePositive(c, "artificialStressExponent", artificialStressExponent);
     if (kernel != "CubicSpline" && kernel != "WendlandC2")
         throw std::invalid_argument("FracturingSphMat.kernel must be 'CubicSpline' or 'WendlandC2', got '" + kernel +
@@ -111,6 +113,10 @@ bool FracturingSphMat::stateTypeOk(State* s) const {
 }
 
 // ---------------------------------------------------------------- FracturingSphState
+void FracturingSphState::postLoad() {
+    requirePositive("FracturingSphState", "strengthFactor", strengthFactor);
+}
+
 bool FracturingSphState::isSevered(int otherId) const {
     return !severed.empty() && std::binary_search(severed.begin(), severed.end(), otherId);
 }
@@ -203,42 +209,48 @@ void Ip2_FracturingSphMat_FracturingSphMat_SphPhys::go(const shared_ptr<Material
     ph->alpha = 0.5 * (a.viscosityAlpha + b.viscosityAlpha);
     ph->beta = 0.5 * (a.viscosityBeta + b.viscosityBeta);
     ph->exponent = 0.5 * (a.artificialStressExponent + b.artificialStressExponent);
+    ph->hourglassStiffness = 0.5 * (a.hourglassControl * a.young + b.hourglassControl * b.young);
     I->phys = ph;
 }
 
 // ---------------------------------------------------------------- Law2
-bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) {
+bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction*) {
     auto& g = static_cast<SphGeom&>(*geom);
-    auto& ph = static_cast<SphPhys&>(*phys);
+    const auto& ph = static_cast<const SphPhys&>(*phys);
     if (g.severed || g.distance >= g.support) return false; // out of the kernel support, or cut: remove the pair
     const hmsph::Kernel kernel = ph.makeKernel();
     g.kernelValue = kernel.value(g.distance);
     g.kernelGradient = kernel.gradient(g.rij);
+    return true;
+}
 
-    const auto& bodies = scene->bodies->body;
-    const FracturingSphState* s1 = sphState(*bodies[I->id1]->state);
-    const FracturingSphState* s2 = sphState(*bodies[I->id2]->state);
-    if (!s1 || !s2 || !(s1->rho > 0) || !(s2->rho > 0)) { // SphStressEngine reports such bodies
-        ph.force = Vector3r::Zero();
-        return true;
-    }
-    if (s1->isBoundary && s2->isBoundary) {
-        ph.force = Vector3r::Zero(); // both fixed: the force would act on nothing
-        return true;
-    }
+Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const SphGeom& g, SphPhys& ph, const FracturingSphState& s1,
+                                                       const FracturingSphState& s2, const Vector3r& v12,
+                                                       const Vector3r& g12, const Vector3r& g21, Real dt) {
+    if (!(s1.rho > 0) || !(s2.rho > 0)) return Vector3r::Zero(); // SphStressEngine reports such bodies
+    if (s1.isBoundary && s2.isBoundary) return Vector3r::Zero(); // both fixed: the force would act on nothing
     const Real fn = ph.exponent > 0 && ph.kernelAtSpacing > 0
                         ? hmsph::artificial_stress_factor(g.kernelValue, ph.kernelAtSpacing, ph.exponent)
                         : 0.0;
-    const Real viscosity = hmsph::monaghan_viscosity(g.rij, s1->vel - s2->vel, ph.smoothingLength, ph.soundSpeed,
-                                                     ph.soundSpeed, s1->rho, s2->rho, ph.alpha, ph.beta);
-    // The stress part in the corrected form, consistent with the corrected velocity gradient
-    // of SphStressEngine (B of the last step; the identity for uncorrected materials).
-    ph.force = hmsph::corrected_pair_force(s1->mass, s2->mass, s1->mass / s1->rho, s2->mass / s2->rho, s1->stress,
-                                           s2->stress, s1->correction, s2->correction, s1->artificialStress,
-                                           s2->artificialStress, fn, viscosity, g.kernelGradient);
-    // SphStressEngine adds +force to particle 1 and -force to particle 2 (summed per particle
-    // in a fixed order, so that the result does not depend on the number of threads).
-    return true;
+    const Real viscosity = hmsph::monaghan_viscosity(g.rij, v12, ph.smoothingLength, ph.soundSpeed, ph.soundSpeed,
+                                                     s1.rho, s2.rho, ph.alpha, ph.beta);
+    // The stress part in the corrected form, consistent with the corrected velocity gradients
+    // of SphStressEngine (the weights of this step).
+    const Vector3r f =
+        hmsph::corrected_pair_force(s1.mass, s2.mass, s1.mass / s1.rho, s2.mass / s2.rho, s1.stress, s2.stress, g12,
+                                    g21, s1.artificialStress, s2.artificialStress, fn, viscosity, g.kernelGradient);
+    const bool intact = !s1.isBoundary && !s2.isBoundary && s1.maxDamage == 0 && s2.maxDamage == 0;
+    if (!(ph.hourglassStiffness > 0) || !intact || !(g.distance > 0)) {
+        ph.hourglass = 0;
+        return f;
+    }
+    // x_2 - x_1 = -rij; the pair's stretch rate less what the mean velocity gradient explains
+    const Vector3r n = -g.rij / g.distance;
+    const Vector3r nonAffine = -v12 - 0.5 * (s1.velGrad + s2.velGrad) * (-g.rij);
+    ph.hourglass += nonAffine.dot(n) * dt;
+    const Real k =
+        ph.hourglassStiffness * (s1.mass / s1.rho) * (s2.mass / s2.rho) * g.kernelValue / (g.distance * g.distance);
+    return f + k * ph.hourglass * n; // a stretched pair pulls particle 1 towards 2
 }
 
 } // namespace yade

@@ -25,7 +25,10 @@ public:
     Real spacing = 1e-3;           // initial particle spacing dx [m]
     Real smoothingLength = 1.3e-3; // kernel smoothing length h [m]
 
-    SphParticle() { createIndex(); }
+    SphParticle() {
+        createIndex();
+        radius = spacing / 2;
+    }
     HMSPH_CLASS(SphParticle, Sphere,
                 "An SPH particle of a continuum. It is a Sphere (radius = spacing/2) for YADE's renderer and "
                 "exporters; its kernel reaches 2 smoothingLength. Use hmsph.particle() to make one.")
@@ -83,6 +86,8 @@ public:
     std::string kernel = "CubicSpline";                       // or "WendlandC2"
     Real smoothingRatio = 1.3;                                // h / dx
     bool kernelCorrection = true;                             // Bonet-Lok correction of the velocity gradient
+    bool secondOrderCorrection = true;                        // quadratic-exact gradient where the support is cut
+    Real hourglassControl = 0.1;                              // alpha_hg: stiffness against zero-energy modes, x young
     Real correctionFloor = 0.25;                              // smallest singular value of the moment matrix inverted
     Real crackCutRadius = 0.75;           // reach of a full fracture's cut across its plane, x spacing
     Real viscosityAlpha = 1.0;            // Monaghan alpha
@@ -111,9 +116,25 @@ public:
           "(doc/validation.md); use smoothingRatio x effectiveSizeRatio = 1 for H = dx.");
         v(&FracturingSphMat::kernel, "kernel", "SPH kernel: 'CubicSpline' or 'WendlandC2' (both of support 2h).");
         v(&FracturingSphMat::smoothingRatio, "smoothingRatio",
-          "Smoothing length over particle spacing h/dx [-] (1.2-1.3).");
+          "Smoothing length over particle spacing h/dx [-], in [1, 2] (1.2-1.3 usual; a particle has about "
+          "4.2 (2 h/dx)^3 neighbours, 80 at 1.3).");
         v(&FracturingSphMat::kernelCorrection, "kernelCorrection",
           "Whether the velocity gradient uses the Bonet-Lok kernel-gradient correction.");
+        v(&FracturingSphMat::secondOrderCorrection, "secondOrderCorrection",
+          "Whether particles whose kernel support is cut (free surfaces, crack faces, edges; h |sum_j V_j grad W_ij| "
+          "> 0.02) use the second-order correction, exact for quadratic fields, instead of the Bonet-Lok one, exact for "
+          "linear fields only: at a free surface the latter gives the gradient a fraction of a spacing inside the "
+          "particle, so that a beam 8 particles thick bends with 0.90 of its stiffness (0.98 with this). Needs "
+          "kernelCorrection. Where the neighbourhood is too degenerate for it (a corner with few neighbours), the "
+          "particle keeps the Bonet-Lok correction.");
+        v(&FracturingSphMat::hourglassControl, "hourglassControl",
+          "Stiffness alpha_hg against the zero-energy (hourglass) modes of the particle discretisation, as a multiple of "
+          "young [-], >= 0 (0 switches it off). SPH computes each particle's strain from its neighbours' motion, so "
+          "motions that alternate from particle to particle can leave every strain unchanged and meet no resistance (in a "
+          "bar 4 particles thick, pulled at its ends, the core slid 40 um against the shell). Each pair of real, intact "
+          "particles then carries a spring on its stretch not explained by the particles' velocity gradients "
+          "(SphPhys.hourglass), which is zero for any motion up to quadratic, so that bending and uniform strains are "
+          "unaffected; pairs with a cracked particle carry none.");
         v(&FracturingSphMat::correctionFloor, "correctionFloor",
           "Floor on the singular values of a particle's kernel moment matrix before it is inverted into the correction "
           "B [-], in (0, 1]: |B| <= 1/correctionFloor for particles with few neighbours (corners, crack faces).");
@@ -150,6 +171,8 @@ public:
     Real shrinkageTarget = 0;                     // imposed volumetric eigenstrain to reach [-]
     Real finalShrinkage = 0;                      // this particle's final shrinkage (per-particle mode)
     bool isBoundary = false;                      // virtual boundary particle
+    int mirror = -1;                              // real particle whose stress a virtual one takes
+    Real strengthFactor = 1;                      // this particle's strengths over the material's
     bool crackActive = false;
     Vector3r crackNormal = Vector3r::UnitX();
     Vector3r crackTangent1 = Vector3r::UnitY();
@@ -192,7 +215,20 @@ public:
         v(&FracturingSphState::finalShrinkage, "finalShrinkage",
           "Final volumetric shrinkage of this particle, used by SphShrinkageEngine(mode='perParticle') [-].");
         v(&FracturingSphState::isBoundary, "isBoundary",
-          "Virtual boundary particle: fixed, part of the kernel sums, elastic, never cracks.");
+          "Virtual boundary particle: fixed (its velocity is prescribed), part of the kernel sums; it does not deform "
+          "and never cracks, and takes the stress of the real particle it mirrors (see mirror).");
+        v(&FracturingSphState::strengthFactor, "strengthFactor",
+          "This particle's tensile strength, cohesion and fracture energies over its material's [-], > 0: the scatter of "
+          "strength of a natural soil (hmsph.materials.strength_field draws it; 1 for none). Strengths and energies "
+          "scale together, so the critical jumps stay the material's.");
+        v(&FracturingSphState::mirror, "mirror",
+          "Id of the real SPH particle a virtual one mirrors across its wall (the real particle at its reflection in the "
+          "wall plane), -1 for none. In the SPH sums the virtual particle then acts as that particle's image in a "
+          "rigid, rough wall: it takes its stress (so the stress field extends evenly into the wall and the wall "
+          "carries the traction the soil has there) and the image velocity 2 v - v_mirror, v its own prescribed "
+          "velocity (so the velocity is v on the wall plane: no slip, no penetration). It integrates no strain of its "
+          "own. Without a mirror it keeps its stress as set (zero by default: a traction-free wall) and its own "
+          "velocity. hmsph.scene.add_sample sets it for the base; hmsph.scene.mirror_across() for any plane.");
         v(&FracturingSphState::crackActive, "crackActive", "Whether the particle holds an embedded crack.");
         v(&FracturingSphState::crackNormal, "crackNormal", "Unit normal n of the crack (global frame).");
         v(&FracturingSphState::crackTangent1, "crackTangent1", "First in-plane unit vector s1 of the crack frame.");
@@ -230,6 +266,7 @@ public:
                          "Traction on the crack in its frame (normal, shear1, shear2) [Pa]; zero without a crack.");
     }
 
+    void postLoad();
     bool isSevered(int otherId) const;
     // Copies to and from the physics core's particle state.
     hmsph::ParticleState particleState() const;
@@ -280,6 +317,8 @@ public:
     Real alpha = 0, beta = 0;          // artificial viscosity
     Real exponent = 0;                 // artificial stress exponent
     Vector3r force = Vector3r::Zero(); // last force on particle 1 [N]
+    Real hourglassStiffness = 0;       // alpha_hg E of the pair [Pa]
+    Real hourglass = 0;                // accumulated non-affine stretch of the pair [m]
 
     SphPhys() { createIndex(); }
     HMSPH_CLASS(SphPhys, IPhys, "Constants of an SPH pair, and the last pair force.")
@@ -295,7 +334,17 @@ public:
         v(&SphPhys::alpha, "alpha", "Artificial viscosity alpha [-].", hmsph::reg::ReadOnly);
         v(&SphPhys::beta, "beta", "Artificial viscosity beta [-].", hmsph::reg::ReadOnly);
         v(&SphPhys::exponent, "exponent", "Artificial stress exponent n [-].", hmsph::reg::ReadOnly);
-        v(&SphPhys::force, "force", "Last force on particle 1 from particle 2 [N].", hmsph::reg::ReadOnly);
+        v(&SphPhys::force, "force",
+          "Force on particle 1 from particle 2 [N], of the last step (set by SphStressEngine after its stress update).",
+          hmsph::reg::ReadOnly);
+        v(&SphPhys::hourglassStiffness, "hourglassStiffness",
+          "Hourglass stiffness of the pair, the mean of the materials' hourglassControl x young [Pa].",
+          hmsph::reg::ReadOnly);
+        v(&SphPhys::hourglass, "hourglass",
+          "Stretch of the pair not explained by its particles' velocity gradients, accumulated while both are real and "
+          "intact [m]: e += ((v_2 - v_1) - (L_1 + L_2)/2 (x_2 - x_1)) . n dt, n the pair's unit vector. Zero for a "
+          "smooth (up to quadratic) motion; its spring force k e n, k = hourglassStiffness V_1 V_2 W / r^2, resists the "
+          "zero-energy modes of the particle discretisation.");
     }
     hmsph::Kernel makeKernel() const { return hmsph::Kernel(static_cast<hmsph::KernelType>(kernel), smoothingLength); }
 };
@@ -334,15 +383,29 @@ class Law2_SphGeom_SphPhys_FracturingSph : public LawFunctor {
 public:
     HMSPH_CLASS(
         Law2_SphGeom_SphPhys_FracturingSph, LawFunctor,
-        "SPH momentum equation of a pair: the kernel and its gradient, and the pair force F on particle 1 (stress terms "
-        "in the corrected form, Monaghan artificial viscosity, artificial stress), stored in SphPhys.force; "
-        "SphStressEngine applies F to particle 1 and -F to particle 2 through Scene::forces. Removes the pair when it "
-        "leaves the kernel support or was cut by a fracture.")
+        "SPH pair law: the kernel value and gradient of the pair at the current positions (SphGeom). The pair force "
+        "(stress terms in the corrected form, Monaghan artificial viscosity, artificial stress; pairForce) needs the "
+        "stresses of this step, so SphStressEngine computes it after its stress update, stores it in SphPhys.force "
+        "and applies F to particle 1 and -F to particle 2. Removes the pair when it leaves the kernel support or was "
+        "cut by a fracture.")
     template <class V>
     static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "SphGeom"; }
     std::string get2DFunctorType2() const override { return "SphPhys"; }
     bool go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) override;
+    // The SPH pair force on particle 1 [N], the one definition of it: stress terms in the
+    // corrected form, Monaghan viscosity and
+    // artificial stress, from the pair's current kernel gradient and the states' current
+    // stresses. Zero for two virtual particles, or a state without density.
+    // g12, g21: the corrected gradient weights of the pair in the two particles' velocity
+    // gradients (SphStressEngine: B1 grad_1 W_12 and B2 grad_2 W_21 with the Bonet-Lok
+    // correction, or the second-order weights where a support is cut).
+    // v12: the relative velocity v1 - v2 the artificial viscosity and the hourglass spring see
+    // (that of the states, or of a virtual particle's image, see FracturingSphState.mirror).
+    // The hourglass spring's stretch (SphPhys.hourglass) advances by dt with the pair's
+    // non-affine stretch rate, from the states' velocity gradients (of this step).
+    static Vector3r pairForce(const SphGeom& g, SphPhys& ph, const FracturingSphState& s1, const FracturingSphState& s2,
+                              const Vector3r& v12, const Vector3r& g12, const Vector3r& g21, Real dt);
 };
 
 } // namespace yade

@@ -9,6 +9,8 @@ void SphShrinkageEngine::postLoad() {
     auto bad = [](const std::string& attr, const std::string& rule, Real v) {
         throw std::invalid_argument("SphShrinkageEngine." + attr + " must be " + rule + ", got " + std::to_string(v));
     };
+    if (form != "eigenstrain" && form != "stress")
+        throw std::invalid_argument("SphShrinkageEngine.form must be 'eigenstrain' or 'stress', got '" + form + "'");
     if (mode != "uniform" && mode != "linear" && mode != "perParticle")
         throw std::invalid_argument("SphShrinkageEngine.mode must be 'uniform', 'linear' or 'perParticle', got '" +
                                     mode + "'");
@@ -34,7 +36,7 @@ Real SphShrinkageEngine::ramp(Real time) const {
 void SphShrinkageEngine::action() {
     static const int stateIndex = FracturingSphState().getClassIndex();
     progress = ramp(scene->time);
-    const bool linear = mode == "linear", perParticle = mode == "perParticle";
+    const bool linear = mode == "linear", perParticle = mode == "perParticle", stress = form == "stress";
     for (const shared_ptr<Body>& b : scene->bodies->body) {
         if (!b || !b->state || b->state->getClassIndex() != stateIndex) continue;
         auto& s = static_cast<FracturingSphState&>(*b->state);
@@ -45,6 +47,11 @@ void SphShrinkageEngine::action() {
             final = bottomShrinkage + (topShrinkage - bottomShrinkage) * z;
         } else if (perParticle) {
             final = s.finalShrinkage;
+        }
+        if (stress) {
+            // E dEps I added to the stress = the eigenstrain E/K dEps = 3 (1 - 2 nu) dEps
+            const auto* m = dynamic_cast<const FracturingSphMat*>(b->material.get());
+            if (m) final *= 3 * (1 - 2 * m->poisson);
         }
         s.shrinkageTarget = progress * final;
     }

@@ -52,6 +52,16 @@ void SphStressEngine::collectParticles() {
                               static_cast<FracturingSphState*>(b->state.get()),
                               static_cast<const FracturingSphMat*>(b->material.get())});
     }
+    // A virtual particle mirrors a real SPH particle or none.
+    for (const Particle& p : particles_) {
+        const long m = p.state->mirror;
+        if (!p.state->isBoundary || m < 0) continue;
+        const int k = m < long(particleOf_.size()) ? particleOf_[m] : -1;
+        if (k < 0 || particles_[k].state->isBoundary)
+            throw std::runtime_error("SphStressEngine: virtual particle #" + std::to_string(p.body->id) +
+                                     " mirrors body #" + std::to_string(m) +
+                                     ", which is not a real SPH particle (FracturingSphState.mirror)");
+    }
 }
 
 void SphStressEngine::collectPairs(int threads) {
@@ -82,7 +92,7 @@ void SphStressEngine::collectPairs(int threads) {
             if (g.severed || g.distance >= g.support) continue;
             const int k1 = particleOf_[I.id1], k2 = particleOf_[I.id2];
             if (k1 < 0 || k2 < 0) continue;
-            out.push_back({k1, k2, g.kernelGradient, static_cast<const SphPhys&>(*I.phys).force});
+            out.push_back({k1, k2, g.kernelGradient, &static_cast<SphPhys&>(*I.phys), &g});
         }
     }
     for (long i : wrongGeom) {
@@ -92,7 +102,8 @@ void SphStressEngine::collectPairs(int threads) {
                                  " has a " + I.geom->getClassName() +
                                  " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
     }
-    std::vector<long> offset(chunks + 1, 0); // pair q of chunk t is pair offset[t] + q of the list
+    chunkOffset_.assign(chunks + 1, 0); // pair q of chunk t is pair chunkOffset_[t] + q of the list
+    std::vector<long>& offset = chunkOffset_;
     for (int t = 0; t < chunks; ++t) offset[t + 1] = offset[t] + chunks_[t].size();
     const long nPairs = offset[chunks];
 
@@ -111,8 +122,8 @@ void SphStressEngine::collectPairs(int threads) {
             const long* slot = slots_.data() + 2 * offset[t];
             for (size_t q = 0; q < chunks_[t].size(); ++q) {
                 const Pair& p = chunks_[t][q];
-                neighbours_[slot[2 * q]] = {p.k2, p.gradient, p.force};
-                neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient, -p.force};
+                neighbours_[slot[2 * q]] = {p.k2, p.gradient, Vector3r::Zero()};
+                neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient, Vector3r::Zero()};
             }
         }
         return;
@@ -128,8 +139,8 @@ void SphStressEngine::collectPairs(int threads) {
     std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
     for (const auto& c : chunks_) {
         for (const Pair& q : c) {
-            neighbours_[fill[q.k1]++] = {q.k2, q.gradient, q.force};
-            neighbours_[fill[q.k2]++] = {q.k1, -q.gradient, -q.force};
+            neighbours_[fill[q.k1]++] = {q.k2, q.gradient, Vector3r::Zero()};
+            neighbours_[fill[q.k2]++] = {q.k1, -q.gradient, Vector3r::Zero()};
         }
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
@@ -220,6 +231,7 @@ void SphStressEngine::action() {
     velocityGradients(threads);
     StepCounts counts = updateParticles(threads);
     counts.severed += fractureParticles();
+    pairForces(threads);
     if (colorBy != "damage" && colorBy != "none") colourByField(threads);
     nCracked = counts.cracked;
     nActiveCracks = counts.active;
@@ -239,36 +251,74 @@ void SphStressEngine::copyKinematics(int threads) {
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
         kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density)};
+        // A virtual particle of a rigid, rough wall moves in the sums as the image of the
+        // real particle it mirrors: 2 v_wall - v_mirror, so that the velocity field is
+        // v_wall on the wall itself (no slip, no penetration) instead of at the virtual
+        // particle's centre, half a spacing to a few spacings inside the wall.
+        if (s.isBoundary && s.mirror >= 0)
+            kinematics_[k].vel = 2 * s.vel - particles_[particleOf_[s.mirror]].state->vel;
     }
 }
 
-// Velocity gradient and kernel correction of every particle; applies the pair forces.
-// Reads the neighbours' kinematics, writes only the particle's own velGrad and
-// correction: no race. Each particle's force is one contribution, summed in neighbour
-// order, so that it does not depend on the number of threads.
+// Velocity gradient and kernel correction of every particle. Reads the neighbours'
+// kinematics, writes only the particle's own velGrad and correction (and its slot of
+// quadratic_ and rows_): no race.
 void SphStressEngine::velocityGradients(int threads) {
     const long n = particles_.size();
+    quadratic_.assign(n, 0);
+    rows_.resize(n);
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
         FracturingSphState& si = *p.state;
         const Kinematics& ki = kinematics_[k];
+        const long first = rowStart_[k], last = rowStart_[k + 1];
         Matrix3r moment = Matrix3r::Zero(), sum = Matrix3r::Zero();
-        for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) {
+        Vector3r zeroth = Vector3r::Zero();
+        for (long e = first; e < last; ++e) {
             const Neighbour& nb = neighbours_[e];
             const Kinematics& kj = kinematics_[nb.k];
             moment += hmsph::gradient_moment_term(kj.volume, kj.pos - ki.pos, nb.gradient);
             sum += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel, nb.gradient);
+            zeroth += kj.volume * nb.gradient;
         }
-        Vector3r force = Vector3r::Zero();
-        for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += neighbours_[e].force;
-        scene->forces.addForce(p.body->id, force);
-        // L = sum_j V_j v_ji (x) (B g_j) = (sum_j V_j v_ji (x) g_j) B^T
-        si.correction = p.material->kernelCorrection
-                            ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
-                            : Matrix3r(Matrix3r::Identity());
-        si.velGrad = sum * si.correction.transpose();
+        const bool correct = p.material->kernelCorrection;
+        si.correction = correct ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
+                                : Matrix3r(Matrix3r::Identity());
+        // A cut support (free surface, crack face, edge): h |sum_j V_j grad W_ij| is 0 in a
+        // full, regular neighbourhood and about 0.5 at a free surface.
+        const Real h = p.shape->smoothingLength;
+        if (correct && p.material->secondOrderCorrection && h * zeroth.norm() > kCutSupport) {
+            hmsph::Matrix9 a = hmsph::Matrix9::Zero();
+            for (long e = first; e < last; ++e) {
+                const Neighbour& nb = neighbours_[e];
+                const Kinematics& kj = kinematics_[nb.k];
+                a += hmsph::quadratic_moment_term(kj.volume, nb.gradient, kj.pos - ki.pos);
+            }
+            quadratic_[k] = hmsph::quadratic_correction_rows(a, h, rows_[k]);
+        }
+        if (!quadratic_[k]) {
+            // L = sum_j V_j v_ji (x) (B g_j) = (sum_j V_j v_ji (x) g_j) B^T
+            si.velGrad = sum * si.correction.transpose();
+            continue;
+        }
+        Matrix3r l = Matrix3r::Zero();
+        for (long e = first; e < last; ++e) {
+            const Neighbour& nb = neighbours_[e];
+            const Kinematics& kj = kinematics_[nb.k];
+            l += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel,
+                                               hmsph::quadratic_gradient(rows_[k], nb.gradient, kj.pos - ki.pos));
+        }
+        si.velGrad = l;
     }
+}
+
+// The corrected gradient weight of a neighbour at offset d (= x_j - x_k) in particle k's
+// velocity gradient, g = grad_k W_kj: second order where k's support is cut, Bonet-Lok
+// (or none) elsewhere.
+Vector3r SphStressEngine::gradientWeight(long k, const Vector3r& g, const Vector3r& d) const {
+    return quadratic_[k] ? Vector3r(hmsph::quadratic_gradient(rows_[k], g, d))
+                         : Vector3r(particles_[k].state->correction * g);
 }
 
 namespace {
@@ -288,11 +338,17 @@ void accountCrackEnergy(FracturingSphState& s, const hmsph::UpdateResult& r, con
 }
 } // namespace
 
-// A virtual particle: fixed, elastic, never cracks, takes no shrinkage.
-void SphStressEngine::updateBoundaryParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const {
+// A virtual particle is part of a rigid, rough wall: it does not deform, so it integrates
+// no strain of its own. Its stress is that of the real particle it mirrors across the
+// wall (FracturingSphState.mirror), so that the stress field extends evenly into the wall
+// and the particles next to it see a full neighbourhood; without a mirror its stress stays
+// as set (zero: a traction-free wall). Its density stays as set.
+void SphStressEngine::updateBoundaryParticle(const Particle& p) const {
     FracturingSphState& s = *p.state;
-    const hmsph::FracturingModel& model = *models_.find(p.material)->second;
-    s.stress = hmsph::rotate_tensor(hmsph::incremental_rotation(spinDt), s.stress) + model.elasticity().stress(rateDt);
+    if (s.mirror < 0) return;
+    const int k = s.mirror < long(particleOf_.size()) ? particleOf_[s.mirror] : -1;
+    if (k < 0) return; // checked in collectParticles
+    s.stress = particles_[k].state->stress;
 }
 
 // A real particle: shrinkage, stress and crack through the physics core, crack energy,
@@ -305,8 +361,8 @@ hmsph::UpdateResult SphStressEngine::updateRealParticle(const Particle& p, const
     s.shrinkage = s.shrinkageTarget;
     const Vector3r t0 = s.crackTraction(), u0 = s.crackActive ? Vector3r(s.jump) : Vector3r(Vector3r::Zero());
     hmsph::ParticleState ps = s.particleState();
-    const hmsph::UpdateResult r =
-        model.update(s.effectiveSize, hmsph::mechanical_strain_increment(rateDt, dShrink), spinDt, ps);
+    const hmsph::UpdateResult r = model.update(s.effectiveSize, hmsph::mechanical_strain_increment(rateDt, dShrink),
+                                               spinDt, ps, s.strengthFactor);
     s.setParticleState(ps);
     accountCrackEnergy(s, r, t0, u0);
     if (!r.converged) ++s.solverFailures;
@@ -333,13 +389,12 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
         const Particle& p = particles_[k];
         FracturingSphState& s = *p.state;
         if (!(s.rho > 0)) s.rho = p.material->density;
+        s.effectiveSize = p.material->effectiveSizeRatio * p.shape->smoothingLength;
+        if (s.isBoundary) continue; // after the real particles, whose stress they mirror
         const Matrix3r rate = hmsph::sym(s.velGrad);
         const Matrix3r spin = hmsph::skw(s.velGrad);
         s.rho *= std::exp(-rate.trace() * dt); // continuity, exact for a constant rate
-        s.effectiveSize = p.material->effectiveSizeRatio * p.shape->smoothingLength;
-        if (s.isBoundary) {
-            updateBoundaryParticle(p, rate * dt, spin * dt);
-        } else {
+        {
             const hmsph::UpdateResult r = updateRealParticle(p, rate * dt, spin * dt);
             if (!r.converged) ++failures;
             if (r.crack_initiated) ++initiations;
@@ -353,11 +408,16 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
             if (s.fullFractures > 0) ++fully;
             dmax = std::max(dmax, s.damage);
         }
-        s.artificialStress =
-            p.material->artificialStressEpsilon > 0
-                ? Matrix3r(hmsph::artificial_stress(s.stress, s.rho, p.material->artificialStressEpsilon))
-                : Matrix3r(Matrix3r::Zero());
+        updateArtificialStress(p);
         if (colour) p.shape->color = damageColor(s);
+    }
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long k = 0; k < n; ++k) {
+        const Particle& p = particles_[k];
+        if (!p.state->isBoundary) continue;
+        updateBoundaryParticle(p);
+        updateArtificialStress(p);
+        if (colour) p.shape->color = damageColor(*p.state);
     }
     StepCounts c;
     c.cracked = cracked;
@@ -434,6 +494,49 @@ long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
         }
     }
     return severedNow;
+}
+
+void SphStressEngine::updateArtificialStress(const Particle& p) const {
+    FracturingSphState& s = *p.state;
+    const Real eps = p.material->artificialStressEpsilon;
+    s.artificialStress =
+        eps > 0 ? Matrix3r(hmsph::artificial_stress(s.stress, s.rho, eps)) : Matrix3r(Matrix3r::Zero());
+}
+
+// The pair forces from this step's stresses (Law2_SphGeom_SphPhys_FracturingSph::pairForce),
+// stored in each pair's SphPhys.force and applied: each particle's are summed along its
+// row, in neighbour order, and added to Scene::forces once, so that the result does not
+// depend on the number of threads. Pairs cut in this step carry no force.
+void SphStressEngine::pairForces(int threads) {
+    const int chunks = chunks_.size();
+    const Real dt = scene->dt;
+#pragma omp parallel for schedule(static, 1) num_threads(chunks)
+    for (int t = 0; t < chunks; ++t) {
+        const long* slot = slots_.data() + 2 * chunkOffset_[t];
+        for (size_t q = 0; q < chunks_[t].size(); ++q) {
+            const Pair& p = chunks_[t][q];
+            const FracturingSphState& s1 = *particles_[p.k1].state;
+            const FracturingSphState& s2 = *particles_[p.k2].state;
+            const bool cut = s1.isSevered(particles_[p.k2].body->id) || s2.isSevered(particles_[p.k1].body->id);
+            Vector3r f = Vector3r::Zero();
+            if (!cut) {
+                const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
+                f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
+                    *p.geom, *p.phys, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel,
+                    gradientWeight(p.k1, p.gradient, d), gradientWeight(p.k2, -p.gradient, -d), dt);
+            }
+            p.phys->force = f;
+            neighbours_[slot[2 * q]].force = f;
+            neighbours_[slot[2 * q + 1]].force = -f;
+        }
+    }
+    const long n = particles_.size();
+#pragma omp parallel for schedule(guided) num_threads(threads)
+    for (long k = 0; k < n; ++k) {
+        Vector3r force = Vector3r::Zero();
+        for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += neighbours_[e].force;
+        scene->forces.addForce(particles_[k].body->id, force);
+    }
 }
 
 // Stops the run, naming the body (the lowest id) and the iteration, if a particle's

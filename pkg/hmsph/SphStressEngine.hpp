@@ -24,12 +24,15 @@ public:
         "Advances every SPH particle (SphParticle + FracturingSphMat + FracturingSphState) by one step: velocity "
         "gradient from its SphGeom pairs (Bonet-Lok corrected if the material says so), density (continuity), "
         "Jaumann stress update with the embedded crack (initiation, growth, full fracture, which cuts the pairs "
-        "across the crack for good), shrinkage eigenstrain, artificial stress. Runs in parallel (OpenMP) without "
-        "data races. Put it after InteractionLoop and before NewtonIntegrator. Stops the run with a message naming "
-        "the body and iteration if a stress, velocity or position stops being finite or a speed exceeds maxSpeed. "
-        "It also applies the pair forces of Law2_SphGeom_SphPhys_FracturingSph (through Scene::forces): each "
-        "particle's are summed in the order of its neighbours' ids and added once, so that the result does not "
-        "depend on the number of threads.")
+        "across the crack for good), shrinkage eigenstrain, artificial stress; virtual particles take the stress of "
+        "the real particle they mirror (FracturingSphState.mirror). Then the pair forces from these stresses "
+        "(Law2_SphGeom_SphPhys_FracturingSph.pairForce), stored in SphPhys.force and applied through "
+        "Scene::forces: each particle's are summed in the order of its neighbours' ids and added once, so that the "
+        "result does not depend on the number of threads. The forces thus use the stress of the current positions "
+        "(as a leapfrog scheme must: a stress one step old makes the undamped solid unstable). Runs in parallel "
+        "(OpenMP) without data races. Put it after InteractionLoop and before NewtonIntegrator. Stops the run with a "
+        "message naming the body and iteration if a stress, velocity or position stops being finite or a speed "
+        "exceeds maxSpeed.")
     template <class V>
     static void attributes(V& v) {
         v(&SphStressEngine::colorBy, "colorBy",
@@ -76,17 +79,20 @@ private:
     struct Neighbour {
         int k;             // index of the neighbour in particles_
         Vector3r gradient; // grad_i W_ij, as seen from the row's particle
-        Vector3r force;    // force on the row's particle from the neighbour (Law2's pair force, signed)
+        Vector3r force;    // force on the row's particle from the neighbour (this step's, signed)
         bool operator<(const Neighbour& o) const { return k < o.k; }
     };
     struct Pair {
         int k1, k2;
-        Vector3r gradient, force;
+        Vector3r gradient;
+        SphPhys* phys;
+        const SphGeom* geom;
     };
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
     std::vector<long> rowStart_;
     std::vector<Neighbour> neighbours_;
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
+    std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
     // two entries went in the sorted rows: while the list does not change (most steps), the
     // rows are filled through these slots, without sorting.
@@ -102,6 +108,12 @@ private:
     void collectPairs(int threads); // at most `threads` OpenMP threads
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
+    // Particles whose kernel support is cut use the second-order correction, R = rows_[k]
+    // (valid where quadratic_[k]); a cut support is h |sum_j V_j grad W_ij| > kCutSupport.
+    static constexpr Real kCutSupport = 0.02;
+    std::vector<char> quadratic_;
+    std::vector<hmsph::Matrix39> rows_;
+    Vector3r gradientWeight(long k, const Vector3r& g, const Vector3r& d) const;
     std::vector<char> fractured_;           // particles that fractured fully in this step
     std::vector<Vector3r> fractureNormals_; // and the normals of their cracks
 
@@ -115,11 +127,13 @@ private:
         Real maxDamage = 0;
     };
     StepCounts updateParticles(int threads);
-    void updateBoundaryParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const;
+    void updateBoundaryParticle(const Particle& p) const;
+    void updateArtificialStress(const Particle& p) const;
     hmsph::UpdateResult updateRealParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const;
     long fractureParticles();
     long fractureParticle(long k);
     long cutPairsAcrossPlane(long k, const Vector3r& normal);
+    void pairForces(int threads);
     void colourByField(int threads);
     void checkStability(int threads) const;
 };

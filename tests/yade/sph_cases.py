@@ -30,7 +30,8 @@ def block(
 
 def bar_with_grips(n, section, dx, mat, grip=3, skip=lambda i, j, k: False):
     """A bar of n x section x section real particles along x, with `grip` layers of
-    virtual particles at each end. Returns (ids, left grip ids, right grip ids)."""
+    virtual particles at each end, which mirror the bar's end layers (rigid grips).
+    Returns (ids, left grip ids, right grip ids)."""
     ids = block(
         n + 2 * grip,
         section,
@@ -43,6 +44,8 @@ def bar_with_grips(n, section, dx, mat, grip=3, skip=lambda i, j, k: False):
     )
     left = [b for (i, j, k), b in ids.items() if i < grip]
     right = [b for (i, j, k), b in ids.items() if i >= n + grip]
+    # the grips are rigid, rough walls at x = 0 and x = n dx
+    mirror_walls(dx, ((0, 0, 0), (1, 0, 0)), ((n * dx, 0, 0), (-1, 0, 0)))
     return ids, left, right
 
 
@@ -87,3 +90,22 @@ def snapshot():
 def relative_difference(a, b):
     scale = max(np.abs(b).max(), 1e-300)
     return float(np.abs(a - b).max() / scale)
+
+
+def mirror_walls(dx, *planes):
+    """Makes the virtual particles behind each wall plane (point, inward normal) mirror the
+    real particles across it (FracturingSphState.mirror: a rigid, rough wall). Returns the
+    number of virtual particles that got a mirror."""
+    real = [b.id for b in O.bodies if isinstance(b.shape, w.SphParticle) and not b.state.isBoundary]
+    found = 0
+    for point, normal in planes:
+        p, n = np.asarray(point, float), np.asarray(normal, float)
+        behind = [
+            b.id
+            for b in O.bodies
+            if isinstance(b.shape, w.SphParticle)
+            and b.state.isBoundary
+            and (np.array(b.state.pos) - p) @ n < 0
+        ]
+        found += hs.mirror_across(behind, real, p, n, dx)
+    return found

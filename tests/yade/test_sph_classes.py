@@ -9,7 +9,7 @@ import pytest
 from yade import O, wrapper as w
 
 import hmsph.scene as hs
-from sph_cases import block, relative_difference, snapshot, stress_engine
+from sph_cases import block, mirror_walls, relative_difference, snapshot, stress_engine
 
 PLUGIN_CLASSES = [
     "SphParticle",
@@ -90,6 +90,7 @@ def test_keyword_constructor_and_errors_name_the_attribute():
         ("density", 0.0, "density"),
         ("kernel", "Gaussian", "kernel must be 'CubicSpline' or 'WendlandC2'"),
         ("smoothingRatio", 0.0, "smoothingRatio"),
+        ("smoothingRatio", 50.0, r"smoothingRatio must be in \[1, 2\]"),
         ("crackPenalty", -1.0, "crackPenalty"),
     ],
 )
@@ -112,6 +113,14 @@ def test_invalid_material_parameters_raise_at_construction(attr, value, message)
         assert getattr(m, attr) == old  # the refused value was not kept
 
 
+def test_sph_particle_radius_is_half_its_spacing_from_the_start():
+    assert w.SphParticle().radius == pytest.approx(0.5e-3, rel=1e-15)  # was NaN until a save and load
+    assert w.SphParticle(spacing=0.002).radius == pytest.approx(1e-3, rel=1e-15)
+    p = w.SphParticle()
+    p.spacing = 0.004
+    assert p.radius == pytest.approx(2e-3, rel=1e-15)
+
+
 def test_invalid_engine_and_shape_parameters_raise():
     for cls, kw, text in [
         (w.SphShrinkageEngine, dict(duration=0), "duration"),
@@ -120,6 +129,7 @@ def test_invalid_engine_and_shape_parameters_raise():
         (w.SphTimeStepper, dict(courant=1.5), "courant"),
         (w.SphTimeStepper, dict(period=0), "period"),
         (w.SphParticle, dict(spacing=-1e-3), "spacing"),
+        (w.FracturingSphState, dict(strengthFactor=0.0), "strengthFactor"),
         (w.SphStressEngine, dict(colorBy="rainbow"), "colorBy"),
         (w.SphVtkRecorder, dict(iterPeriod=-1), "iterPeriod"),
         (w.Bo1_SphParticle_Aabb, dict(aabbEnlargeFactor=0.5), "aabbEnlargeFactor"),
@@ -222,6 +232,7 @@ def test_one_and_two_threads_give_the_same_cracks_and_stresses():
 def test_every_class_survives_save_and_load(tmp_path, suffix):
     mat = hs.material(tensileStrength=900.0, kernel="WendlandC2", label="clay")
     ids = block(3, 3, 3, 0.002, mat, boundary=lambda i, j, k: k == 0)
+    assert mirror_walls(0.002, ((0, 0, 0.002), (0, 0, 1))) == 9
     O.engines = hs.engines(
         shrinkage=w.SphShrinkageEngine(mode="linear", topShrinkage=-0.03, zTop=0.006),
         extra=[w.SphVtkRecorder(fileName=str(tmp_path / "v-"), iterPeriod=0)],

@@ -55,8 +55,16 @@ def test_virtual_base_particles_stay_put_and_never_crack():
     for s in base:
         assert tuple(s.pos) == tuple(s.refPos) and s.vel.norm() == 0
         assert s.maxDamage == 0 and not s.crackActive and s.fullFractures == 0 and s.shrinkage == 0
-    # and they take part in the kernel sums: the base under the bar carries stress
-    assert max(abs(s.stress[0, 0]) for s in base) > 10.0
+    # and they take part in the kernel sums as a rigid, rough wall: those under the bar
+    # carry the stress of the real particle they mirror, the overhang none
+    mirrored = [s for s in base if s.mirror >= 0]
+    assert len(mirrored) == 3 * 20 * 4
+    for s in mirrored:
+        m = O.bodies[s.mirror].state
+        assert not m.isBoundary and m.refPos[2] == pytest.approx(-s.refPos[2], abs=1e-12)
+        assert s.stress == m.stress
+    assert max(abs(s.stress[0, 0]) for s in mirrored) > 10.0
+    assert all(s.stress.maxAbsCoeff() == 0 for s in base if s.mirror < 0)
 
 
 def test_time_stepper_sets_the_cfl_step():
@@ -72,9 +80,14 @@ def test_time_stepper_sets_the_cfl_step():
     h = mat.smoothingRatio * 0.002
     assert O.dt == pytest.approx(0.4 * h / cp, rel=1e-9)
     assert stepper.stableDt() == pytest.approx(O.dt, rel=1e-6)
-    O.bodies[0].state.vel = (cp, 0, 0)  # a particle as fast as the wave halves the step
+    O.bodies[0].state.vel = (cp, 0, 0)  # a particle as fast as the wave about halves the step
     O.step()
-    assert O.dt == pytest.approx(0.4 * h / (2 * cp), rel=1e-6)
+    # c_p at each particle's current density (the fast particle strains its neighbours)
+    expected = min(
+        0.4 * h / (math.sqrt((K + 4 * G / 3) / b.state.rho) + cp) for b in O.bodies
+    )
+    assert O.dt == pytest.approx(expected, rel=1e-6)
+    assert O.dt == pytest.approx(0.4 * h / (2 * cp), rel=0.1)
 
 
 def test_vtk_series_opens_with_vtk_and_holds_the_fields(tmp_path):

@@ -9,7 +9,7 @@ import pytest
 from yade import O
 
 import hmsph.scene as hs
-from sph_cases import real_states, stress_engine, total_dissipation
+from sph_cases import mirror_walls, real_states, stress_engine, total_dissipation
 
 # A material whose characteristic length E G_I / sigma_t^2 (0.5 m) is far longer than
 # the bar, so that the bar breaks stably (no snap-back) under a slow pull.
@@ -50,6 +50,7 @@ def notched_bar(dx):
                     )
                 )
                 (left if i < 0 else right if i >= nx else []).append(b)
+    mirror_walls(dx, ((0, 0, 0), (1, 0, 0)), ((nx * dx, 0, 0), (-1, 0, 0)))  # rigid grips
     # The notch: a pre-existing crack, i.e. the pairs crossing the mid-plane x = L/2 above
     # H - NOTCH are cut from the start (the mid-plane lies between two particle columns).
     xc = L / 2

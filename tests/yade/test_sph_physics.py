@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from yade import O, wrapper as w
 
+import hmsph.samples as smp
 import hmsph.scene as hs
-from sph_cases import bar_with_grips, block, elastic_material, force_balance, real_states
+from sph_cases import bar_with_grips, block, elastic_material, force_balance, mirror_walls, real_states
 
 
 def run_until(time, chunk=100):
@@ -61,6 +62,9 @@ def test_pair_forces_are_equal_and_opposite_every_step(measured):
     dx = 0.002
     mat = hs.material()  # Werribee clay: cracking, artificial stress and viscosity all on
     block(8, 6, 4, dx, mat, boundary=lambda i, j, k: k == 0)
+    assert (
+        mirror_walls(dx, ((0, 0, dx), (0, 0, 1))) == 8 * 6
+    )  # a rigid base: its image stresses and velocities too
     O.engines = hs.engines(damping=0.3, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.05, duration=0.01))
     O.run(5, True)
     worst = 0.0
@@ -130,43 +134,56 @@ def test_longitudinal_wave_travels_at_the_bar_speed(measured):
     assert speed == pytest.approx(math.sqrt(E / rho), rel=0.05)
 
 
-def test_restrained_shrinking_layer_cracks_when_biaxial_stress_reaches_strength(measured):
+def interior_layer(layer, dx, centre, half):
+    """The real particles of one layer within `half` of the centre in x and y."""
+    return [
+        s
+        for s in real_states()
+        if abs(s.refPos[0] - centre) < half
+        and abs(s.refPos[1] - centre) < half
+        and abs(s.refPos[2] - (layer + 0.5) * dx) < 1e-9
+    ]
+
+
+def test_restrained_layer_on_the_rigid_base_reaches_the_restrained_state_and_cracks_at_its_strength(measured):
+    # A wide layer (96 x 96 x 4 mm, two particle layers) of Werribee clay on the sample base
+    # (add_sample: a rigid, rough wall whose virtual particles mirror the layer's bottom
+    # particles). Far from its free edges it cannot shrink in its plane, so every layer, the
+    # bottom one included, carries sigma_xx = sigma_yy = -E eps_v / (3 (1 - nu)) and
+    # sigma_zz = 0; it first cracks where that reaches sigma_t, at eps_v = -3 sigma_t (1 - nu)
+    # / E, with vertical crack planes. (Virtual particles that integrated their own SPH strain
+    # put 1.12 and 0.84 of the restrained stress in the two layers, and sigma_zz = 0.44 of it in
+    # the bottom one.)
     dx = 0.002
     mat = hs.material()  # Werribee clay at 80 %
-    # a thin, wide layer on a fixed base of virtual particles (three layers, three spacings
-    # wider on every side): away from its free edges the layer is restrained in x and y
-    n, layers, base = 16, 2, 3
-    block(
-        n + 2 * base,
-        n + 2 * base,
-        layers + base,
-        dx,
-        mat,
-        boundary=lambda i, j, k: k < base,
-        skip=lambda i, j, k: k >= base and not (base <= i < base + n and base <= j < base + n),
-    )
-    predicted = (
-        -3 * mat.tensileStrength * (1 - mat.poisson) / mat.young
-    )  # volumetric: E (eps_v/3)/(1-nu) = sigma_t
-    shrink = w.SphShrinkageEngine(finalShrinkage=2 * predicted, duration=0.1)
+    hs.add_sample(smp.werribee_bar(length=0.096, width=0.096, thickness=0.004, spacing=dx), mat)
+    predicted = -3 * mat.tensileStrength * (1 - mat.poisson) / mat.young
+    shrink = w.SphShrinkageEngine(finalShrinkage=2 * predicted, duration=0.3)
     O.engines = hs.engines(damping=0.7, shrinkage=shrink)
-    # Interior: more than three spacings from the free edges. (The layer's corners on the
-    # rigid base peel off earlier, at about 0.8 of this value, with a near-vertical normal.)
-    interior = [
-        b.state
-        for b in O.bodies
-        if not b.state.isBoundary
-        and all((base + 3) * dx < b.state.refPos[a] < (base + n - 3) * dx for a in (0, 1))
-    ]
-    assert len(interior) >= 100
+    # the elastic restrained state, at 0.8 of the cracking strain
+    run_until(0.8 * 0.3 / 2, 50)
+    eps_v = shrink.progress * shrink.finalShrinkage
+    target = -mat.young * eps_v / (3 * (1 - mat.poisson))
+    for layer in (0, 1):
+        sel = interior_layer(layer, dx, 0.048, 0.008)
+        assert len(sel) == 64 and not any(s.crackActive for s in sel)
+        sxx = np.mean([s.stress[0, 0] for s in sel]) / target
+        syy = np.mean([s.stress[1, 1] for s in sel]) / target
+        szz = np.mean([s.stress[2, 2] for s in sel]) / target
+        measured(f"layer {layer}: sigma_xx / restrained", sxx)
+        measured(f"layer {layer}: sigma_zz / restrained", szz)
+        assert sxx == pytest.approx(1.0, abs=0.03) and syy == pytest.approx(1.0, abs=0.03)
+        assert abs(szz) < 0.03
+    # then the first crack of the interior (more than 16 mm from the free edges)
+    interior = interior_layer(0, dx, 0.048, 0.032) + interior_layer(1, dx, 0.048, 0.032)
     first = None
-    while O.time < 0.1 and first is None:
+    while O.time < 0.3 and first is None:
         O.run(10, True)
         if any(s.crackActive for s in interior):
             first = shrink.progress * shrink.finalShrinkage
     assert first is not None
     measured("first interior crack shrinkage / 3 sigma_t (1 - nu) / E", first / predicted)
-    assert first == pytest.approx(predicted, rel=0.10)
+    assert first == pytest.approx(predicted, rel=0.05)
     for s in interior:
         if s.crackActive:
             assert abs(s.crackNormal[2]) < 0.2  # biaxial in-plane tension: a vertical crack plane
