@@ -42,6 +42,8 @@ __all__ = [
     "p_wave_speed",
     "characteristic_length",
     "first_crack_strain",
+    "weibull_modulus",
+    "strength_field",
 ]
 
 #: Density of water [kg/m^3].
@@ -324,3 +326,74 @@ def disc_shrinkage(sample, *, at_top: float = -0.02, at_bottom: float = -0.01) -
     out = linear_shrinkage(layer, 0.0, float(sample.nz - 1), at_bottom=at_bottom, at_top=at_top)
     out[np.asarray(sample.is_virtual)] = 0.0
     return out
+
+
+# ------------------------------------------------------------------ scatter of strength
+
+
+def weibull_modulus(scatter: float) -> float:
+    """The Weibull modulus m whose distribution has coefficient of variation ``scatter``:
+    CoV^2 = Gamma(1 + 2/m) / Gamma(1 + 1/m)^2 - 1 (0.1 -> m = 12.15, 0.2 -> 5.80)."""
+    from scipy.optimize import brentq
+
+    cov = float(scatter)
+    if not (math.isfinite(cov) and 0.01 <= cov <= 1.0):
+        raise ValueError(f"strength scatter must be a coefficient of variation in [0.01, 1], got {scatter!r}")
+
+    def excess(m):
+        return math.sqrt(math.gamma(1 + 2 / m) / math.gamma(1 + 1 / m) ** 2 - 1) - cov
+
+    return brentq(excess, 0.9, 200.0, xtol=1e-12)
+
+
+def strength_field(
+    positions, scatter: float, *, correlation_length: float = 0.0, seed: int = 1
+) -> np.ndarray:
+    """Per-particle strength factors (FracturingSphState.strengthFactor) of a soil whose
+    tensile strength scatters: Weibull-distributed with mean 1 and coefficient of
+    variation ``scatter`` (weakest-link statistics of a brittle solid; the modulus is
+    :func:`weibull_modulus`), spatially correlated over ``correlation_length`` l_c [m]:
+    the underlying Gaussian field has the correlation exp(-(r / l_c)^2) at distance r.
+
+    The field is white Gaussian noise (numpy's PCG64 from ``seed``), smoothed with a
+    Gaussian kernel of standard deviation l_c / 2 (cut at three of them) and renormalised
+    to unit variance, then mapped point by point through the normal CDF onto the Weibull
+    quantile: the marginal distribution is exact whatever the smoothing.
+    ``correlation_length = 0`` draws every particle independently. The same positions and
+    seed give the same field, bit for bit. ``scatter = 0`` gives ones.
+    """
+    x = np.asarray(positions, dtype=float)
+    if x.ndim != 2 or x.shape[1] != 3 or not np.all(np.isfinite(x)):
+        raise ValueError("positions must be an N x 3 array of finite coordinates [m]")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    ell = float(correlation_length)
+    if not (math.isfinite(ell) and ell >= 0):
+        raise ValueError(f"correlation_length must be >= 0 m, got {correlation_length!r}")
+    if float(scatter) == 0.0:
+        return np.ones(len(x))
+    m = weibull_modulus(scatter)
+    z = np.random.default_rng(int(seed)).standard_normal(len(x))
+    if ell > 0:
+        z = _smoothed_normal(x, z, 0.5 * ell)
+    from scipy.special import ndtr
+
+    u = np.clip(ndtr(z), 1e-16, 1 - 1e-16)
+    return (-np.log1p(-u)) ** (1.0 / m) / math.gamma(1 + 1 / m)
+
+
+def _smoothed_normal(x, z, ell):
+    """Gaussian-kernel (standard deviation ell) average of the standard normal values z at
+    the points x, divided by the square root of the sum of the squared weights: standard
+    normal again, with the correlation exp(-r^2 / (4 ell^2))."""
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(x)
+    pairs = tree.query_pairs(3.0 * ell, output_type="ndarray")
+    i = np.concatenate([pairs[:, 0], pairs[:, 1], np.arange(len(x))])
+    j = np.concatenate([pairs[:, 1], pairs[:, 0], np.arange(len(x))])
+    r2 = np.sum((x[i] - x[j]) ** 2, axis=1)
+    wgt = np.exp(-0.5 * r2 / ell**2)
+    num = np.bincount(i, weights=wgt * z[j], minlength=len(x))
+    norm = np.sqrt(np.bincount(i, weights=wgt**2, minlength=len(x)))
+    return num / norm

@@ -84,6 +84,10 @@ _COMMON = {
     "threads": None,  # OpenMP threads; None: YADE's -j if given, else 2
     "vtk_every": None,  # iterations between VTK frames; None: about vtk_frames
     "vtk_frames": 20,  # frames of the VTK series when vtk_every is None
+    "strength_scatter": 0.0,  # coefficient of variation of the particles' strengths (Weibull)
+    "correlation_length": 0.0,  # m, correlation length of that scatter (0: per particle)
+    "seed": 1,  # seed of the strength field
+    "lattice_angle": 0.0,  # degrees, the particle lattice turned about the vertical
     "crack_threshold": 0.2,  # cracked = maxDamage > threshold or fully fractured
     "progress_period": 5.0,  # wall seconds between progress lines
     "out": None,  # output folder; None: default_out()
@@ -97,7 +101,7 @@ DEFAULTS = {
     ),
 }
 
-_LENGTHS = ("length", "width", "thickness", "diameter", "spacing")
+_LENGTHS = ("length", "width", "thickness", "diameter", "spacing", "correlation_length")
 _PROG = {"bar": "yade scripts/werribee.py", "disc": "yade scripts/disc.py"}
 
 
@@ -133,6 +137,7 @@ class Setup:
     vtk_every: int
     shrinkage_top: float
     shrinkage_bottom: float
+    strength: np.ndarray | None = None
 
     @property
     def out(self) -> Path:
@@ -197,6 +202,11 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     checks.in_range("damping", o["damping"], 0, 1)
     checks.in_range("courant", o["courant"], 0, 1, low_open=True, high_open=False)
     checks.in_range("crack_threshold", o["crack_threshold"], 0, 1)
+    if o["strength_scatter"] != 0:
+        checks.in_range("strength_scatter", o["strength_scatter"], 0.01, 1.0, low_open=False, high_open=False)
+    checks.non_negative("correlation_length", o["correlation_length"], "m")
+    checks.integer("seed", o["seed"], 0)
+    checks.number("lattice_angle", o["lattice_angle"])
     for name, minimum in (("threads", 1), ("vtk_every", 0), ("vtk_frames", 0)):
         if o[name] is not None or name == "vtk_frames":
             checks.integer(name, o[name], minimum)
@@ -204,14 +214,24 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     if kind == "bar":
         top = bottom = checks.shrinkage("shrinkage", o["shrinkage"])
         mat0 = materials.werribee_clay(checks.number("gwc", o["gwc"]))
-        sample = samples.werribee_bar(o["length"], o["width"], o["thickness"], o["spacing"])
+        sample = samples.werribee_bar(
+            o["length"], o["width"], o["thickness"], o["spacing"], lattice_angle=o["lattice_angle"]
+        )
     else:
         top = checks.shrinkage("top_shrinkage", o["top_shrinkage"])
         bottom = checks.shrinkage("bottom_shrinkage", o["bottom_shrinkage"])
         mat0 = materials.disc_material(gwc_for_density=checks.number("gwc", o["gwc"]))
         materials._check_gwc(o["gwc"])
-        sample = samples.disc(o["diameter"], o["thickness"], o["spacing"])
+        sample = samples.disc(o["diameter"], o["thickness"], o["spacing"], lattice_angle=o["lattice_angle"])
     mat = mat0.with_density(mat0.density * o["density_scale"])
+    strength = None
+    if o["strength_scatter"] > 0:
+        strength = materials.strength_field(
+            sample.real_positions,
+            o["strength_scatter"],
+            correlation_length=o["correlation_length"],
+            seed=o["seed"],
+        )
 
     h = materials.SMOOTHING_RATIO * sample.spacing  # FracturingSphMat.smoothingRatio's default
     dt = o["courant"] * h / mat.p_wave_speed
@@ -235,6 +255,7 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
         vtk_every=int(vtk_every),
         shrinkage_top=top,
         shrinkage_bottom=bottom,
+        strength=strength,
     )
 
 
@@ -374,7 +395,7 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     t0 = time.time()
     O.reset()
     mat = hs.material(setup.material)
-    ids = hs.add_sample(setup.sample, mat)
+    ids = hs.add_sample(setup.sample, mat, strength=setup.strength)
     if setup.kind == "bar":
         shrink = w.SphShrinkageEngine(
             mode="uniform", finalShrinkage=setup.shrinkage_top, duration=o["duration"], label="sphShrinkage"
@@ -863,6 +884,27 @@ def argument_parser(kind: str, defaults: dict | None = None) -> argparse.Argumen
         type=int,
         default=d["vtk_frames"],
         help="VTK frames when --vtk-every is not given (default %(default)d)",
+    )
+    a(
+        "--strength-scatter",
+        type=float,
+        default=d["strength_scatter"],
+        help="coefficient of variation of the particles' tensile strength, cohesion and fracture energies, "
+        "Weibull-distributed with mean 1 (0: none; default %(default)g)",
+    )
+    a(
+        "--correlation-length",
+        type=float,
+        default=d["correlation_length"] * mm,
+        help="correlation length of that scatter [mm] (0: each particle its own; default %(default)g)",
+    )
+    a("--seed", type=int, default=d["seed"], help="seed of the strength field (default %(default)d)")
+    a(
+        "--lattice-angle",
+        type=float,
+        default=d["lattice_angle"],
+        help="angle of the particle lattice about the vertical [degrees], the outline unchanged "
+        "(default %(default)g)",
     )
     a(
         "--crack-threshold",

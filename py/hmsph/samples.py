@@ -54,6 +54,7 @@ import numpy as np
 __all__ = [
     "Sample",
     "grid_count",
+    "mirror_indices",
     "boundary_count",
     "werribee_bar",
     "disc",
@@ -151,6 +152,13 @@ class Sample:
         real = ~self.is_virtual
         rel[real] = self.layer[real] / (self.nz - 1) if self.nz > 1 else 1.0
         return rel
+
+    def mirror_indices(self) -> np.ndarray:
+        """(N,) index of the real particle each virtual particle mirrors across the base
+        plane z = 0 (:func:`mirror_indices`), -1 for real particles and for virtual ones
+        with no real particle at their reflection (beyond the footprint, or under a sample
+        thinner than the base)."""
+        return mirror_indices(self.positions, self.is_virtual, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), self.spacing)
 
     def summary(self) -> dict:
         """Counts and dimensions as plain Python values (JSON-serialisable)."""
@@ -254,6 +262,71 @@ def _block(xs, ys, zs) -> np.ndarray:
     return np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
 
 
+def mirror_indices(positions, is_virtual, point, normal, spacing, tolerance=0.75) -> np.ndarray:
+    """For each virtual particle, the real particle nearest to its reflection in the plane
+    through ``point`` with normal ``normal``, if that one lies within ``tolerance`` x
+    ``spacing`` of the reflection; -1 otherwise, and for real particles. (N,) int64.
+
+    This is the particle whose stress a virtual particle of a rigid, rough wall takes
+    (FracturingSphState.mirror). The tolerance accepts the half-spacing offset of the base
+    columns when the real and virtual counts differ in parity (module docstring), and
+    refuses a reflection that falls a whole spacing off the real lattice.
+    """
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(positions, dtype=float)
+    virt = np.asarray(is_virtual, dtype=bool)
+    if x.ndim != 2 or x.shape[1] != 3 or virt.shape != (len(x),):
+        raise ValueError("positions must be N x 3 and is_virtual N booleans")
+    n = np.asarray(normal, dtype=float)
+    if n.shape != (3,) or not np.all(np.isfinite(n)) or not np.linalg.norm(n) > 0:
+        raise ValueError(f"normal must be a non-zero 3-vector, got {normal!r}")
+    n = n / np.linalg.norm(n)
+    p0 = np.asarray(point, dtype=float)
+    if p0.shape != (3,) or not np.all(np.isfinite(p0)):
+        raise ValueError(f"point must be 3 finite numbers, got {point!r}")
+    dx = _check_length("spacing", spacing)
+    out = np.full(len(x), -1, dtype=np.int64)
+    real_idx = np.flatnonzero(~virt)
+    virt_idx = np.flatnonzero(virt)
+    if len(real_idx) == 0 or len(virt_idx) == 0:
+        return out
+    xv = x[virt_idx]
+    reflected = xv - 2.0 * ((xv - p0) @ n)[:, None] * n[None, :]
+    dist, k = cKDTree(x[real_idx]).query(reflected)
+    ok = dist <= tolerance * dx
+    out[virt_idx[ok]] = real_idx[k[ok]]
+    return out
+
+
+def _check_angle(value) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value):
+        raise ValueError(f"lattice_angle must be a finite angle in degrees, got {value!r}")
+    return float(value)
+
+
+def _turned_columns(angle, spacing, centre, box):
+    """(x, y) of the points of a square lattice of spacing ``spacing``, turned by ``angle``
+    degrees about ``centre`` (a point of the lattice's cell-centre grid at angle 0), that
+    lie strictly inside ``box`` = (xmin, xmax, ymin, ymax)."""
+    xmin, xmax, ymin, ymax = box
+    reach = math.hypot(xmax - xmin, ymax - ymin)
+    n = int(math.ceil(reach / spacing)) + 2
+    u = (np.arange(-n, n + 1) + 0.5) * spacing
+    U, V = np.meshgrid(u, u, indexing="ij")
+    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+    X, Y = centre[0] + c * U - s * V, centre[1] + s * U + c * V
+    keep = (X > xmin) & (X < xmax) & (Y > ymin) & (Y < ymax)
+    order = np.lexsort((Y[keep], X[keep]))
+    return np.column_stack([X[keep][order], Y[keep][order]])
+
+
+def _stack_layers(cols, zs, layers):
+    """Every column (x, y) at every height of zs, column by column; and their layers."""
+    pos = np.column_stack([np.repeat(cols, len(zs), axis=0), np.tile(zs, len(cols))])
+    return pos, np.tile(layers, len(cols))
+
+
 # ------------------------------------------------------------------------ builders
 
 
@@ -263,6 +336,7 @@ def werribee_bar(
     thickness: float = 0.016,
     spacing: float = 0.001,
     *,
+    lattice_angle: float = 0.0,
     max_particles: int | None = None,
 ) -> Sample:
     """The Werribee clay bar of the bar tests (doc/werribee.md), as particle arrays.
@@ -272,13 +346,20 @@ def werribee_bar(
         width: bar width b along y [m] (paper: 0.03).
         thickness: bar thickness h along z [m] (paper: 0.008, 0.012 or 0.016).
         spacing: particle spacing dx [m] (paper: 0.0008 to 0.0014).
+        lattice_angle: angle [degrees] by which the particle lattice is turned about the
+            vertical axis through the footprint's centre, the outline unchanged (a test of
+            how much the lattice steers the cracks). 0: the lattice of the paper's counts.
+            Otherwise the real particles are the points of the turned lattice (layers as
+            at 0) whose centres lie inside the footprint, and the base those within three
+            spacings of it, so the counts are close to, not equal to, those at 0.
         max_particles: refuse to build more particles than this (default
             :data:`MAX_PARTICLES`).
 
     Returns:
         A :class:`Sample`: ``nx*ny*nz`` real particles on the cell centres of the
         footprint [0, L] x [0, b], base at z = 0, and
-        ``floor(L/dx+6) x floor(b/dx+6) x 3`` virtual base particles (module docstring).
+        ``floor(L/dx+6) x floor(b/dx+6) x 3`` virtual base particles (module docstring);
+        with a lattice angle, the turned lattice's points instead.
 
     Raises:
         ValueError: a non-positive, NaN or infinite dimension or spacing, a spacing
@@ -295,22 +376,36 @@ def werribee_bar(
     nbz = BOUNDARY_LAYERS
     _check_count(nx * ny * nz + nbx * nby * nbz, max_particles)
 
+    angle = _check_angle(lattice_angle)
     cx, cy = 0.5 * length, 0.5 * width
-    real = _block(_centred(nx, spacing, cx), _centred(ny, spacing, cy), _layers_z(nz, spacing, below=False))
-    virtual = _block(
-        _centred(nbx, spacing, cx), _centred(nby, spacing, cy), _layers_z(nbz, spacing, below=True)
-    )
-    real_layer = np.tile(np.arange(nz), nx * ny)
-    virtual_layer = np.tile(-1 - np.arange(nbz), nbx * nby)
+    if angle == 0.0:
+        real = _block(
+            _centred(nx, spacing, cx), _centred(ny, spacing, cy), _layers_z(nz, spacing, below=False)
+        )
+        virtual = _block(
+            _centred(nbx, spacing, cx), _centred(nby, spacing, cy), _layers_z(nbz, spacing, below=True)
+        )
+        real_layer = np.tile(np.arange(nz), nx * ny)
+        virtual_layer = np.tile(-1 - np.arange(nbz), nbx * nby)
+    else:
+        margin = BOUNDARY_LAYERS * spacing
+        real_cols = _turned_columns(angle, spacing, (cx, cy), (0.0, length, 0.0, width))
+        virtual_cols = _turned_columns(
+            angle, spacing, (cx, cy), (-margin, length + margin, -margin, width + margin)
+        )
+        real, real_layer = _stack_layers(real_cols, _layers_z(nz, spacing, below=False), np.arange(nz))
+        virtual, virtual_layer = _stack_layers(
+            virtual_cols, _layers_z(nbz, spacing, below=True), -1 - np.arange(nbz)
+        )
+        _check_count(len(real) + len(virtual), max_particles)
 
     positions = np.vstack([real, virtual])
     is_virtual = np.zeros(len(positions), dtype=bool)
     is_virtual[len(real) :] = True
     footprint = (
-        cx - 0.5 * nx * spacing,
-        cx + 0.5 * nx * spacing,
-        cy - 0.5 * ny * spacing,
-        cy + 0.5 * ny * spacing,
+        (cx - 0.5 * nx * spacing, cx + 0.5 * nx * spacing, cy - 0.5 * ny * spacing, cy + 0.5 * ny * spacing)
+        if angle == 0.0
+        else (0.0, length, 0.0, width)
     )
     return Sample(
         kind="bar",
@@ -332,6 +427,7 @@ def disc(
     thickness: float = 0.008,
     spacing: float = 0.001,
     *,
+    lattice_angle: float = 0.0,
     max_particles: int | None = None,
 ) -> Sample:
     """The disc of the disc tests (Rodriguez et al. 2007), as particle arrays.
@@ -346,6 +442,8 @@ def disc(
         diameter: disc diameter D [m] (paper: 0.064).
         thickness: disc thickness H [m] (paper: 0.004, 0.008 or 0.016).
         spacing: particle spacing dx [m].
+        lattice_angle: angle [degrees] by which the lattice is turned about the disc's
+            axis (the counts stay; the lattice axes are then at this angle to x and y).
         max_particles: refuse to build more particles than this (default
             :data:`MAX_PARTICLES`).
 
@@ -354,6 +452,7 @@ def disc(
     """
     diameter = _check_length("diameter", diameter)
     thickness = _check_length("thickness", thickness)
+    angle = _check_angle(lattice_angle)
     spacing = _check_length("spacing", spacing)
     _check_spacing_fits(spacing, thickness=thickness, diameter=diameter)
 
@@ -368,6 +467,9 @@ def disc(
     def cut(count, r_max, zs, layers):
         xy = _centred(count, spacing, 0.0)
         X, Y = np.meshgrid(xy, xy, indexing="ij")
+        if angle != 0.0:
+            c, sn = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+            X, Y = c * X - sn * Y, sn * X + c * Y
         keep = X**2 + Y**2 <= r_max**2 * (1.0 + 1e-12)
         cols = np.column_stack([X[keep], Y[keep]])
         pos = np.column_stack([np.repeat(cols, len(zs), axis=0), np.tile(zs, len(cols))])

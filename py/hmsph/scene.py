@@ -86,38 +86,79 @@ def particle(center, spacing, mat, boundary=False):
     return b
 
 
-def add_sample(sample, mat, boundary_material=None, shrinkage=None):
+def add_sample(sample, mat, boundary_material=None, shrinkage=None, strength=None):
     """Appends every particle of a hmsph.samples.Sample to O.bodies; returns their ids
-    (same order as sample.positions). Virtual particles get boundary_material (default: mat).
+    (same order as sample.positions). Virtual particles get boundary_material (default: mat)
+    and mirror the real particle at their reflection in the base (FracturingSphState.mirror).
 
     shrinkage: optional per-particle final volumetric shrinkage (array of n_real or
-    n_particles values) stored in FracturingSphState.finalShrinkage."""
+    n_particles values) stored in FracturingSphState.finalShrinkage.
+    strength: optional per-particle strength factors (n_real or n_particles positive
+    values, e.g. hmsph.materials.strength_field) stored in FracturingSphState.strengthFactor."""
     O, w = _yade()
     pos = np.asarray(sample.positions, dtype=float)
     virt = np.asarray(sample.is_virtual, dtype=bool)
     if pos.ndim != 2 or pos.shape[1] != 3 or len(virt) != len(pos):
         raise ValueError("sample must have positions (N x 3) and is_virtual (N)")
     if shrinkage is not None:
-        shrinkage = np.asarray(shrinkage, dtype=float)
-        if shrinkage.shape not in ((len(pos),), ((~virt).sum(),)):
-            raise ValueError(
-                f"shrinkage must have one value per particle ({len(pos)}) or per real particle "
-                f"({(~virt).sum()}), got shape {shrinkage.shape}"
-            )
-        if not np.all(np.isfinite(shrinkage)):
-            raise ValueError("shrinkage must be finite")
-        if shrinkage.shape[0] != len(pos):
-            full = np.zeros(len(pos))
-            full[~virt] = shrinkage
-            shrinkage = full
+        shrinkage = _per_particle("shrinkage", shrinkage, virt, fill=0.0)
+    if strength is not None:
+        strength = _per_particle("strength", strength, virt, fill=1.0)
+        if not np.all(strength > 0):
+            raise ValueError("strength must hold positive factors")
     bmat = boundary_material or mat
     bodies = []
     for k, (p, v) in enumerate(zip(pos, virt)):
         b = particle(p, sample.spacing, bmat if v else mat, boundary=v)
         if shrinkage is not None:
             b.state.finalShrinkage = float(shrinkage[k])
+        if strength is not None:
+            b.state.strengthFactor = float(strength[k])
         bodies.append(b)
-    return O.bodies.append(bodies)
+    ids = O.bodies.append(bodies)
+    # The base is rigid and rough: each virtual particle takes the stress of the real
+    # particle it mirrors across z = 0 (FracturingSphState.mirror).
+    for k, m in enumerate(sample.mirror_indices()):
+        if m >= 0:
+            O.bodies[ids[k]].state.mirror = ids[m]
+    return ids
+
+
+def _per_particle(name, values, virt, fill):
+    """values (one per particle, or per real particle) as one per particle, checked finite."""
+    values = np.asarray(values, dtype=float)
+    if values.shape not in ((len(virt),), ((~virt).sum(),)):
+        raise ValueError(
+            f"{name} must have one value per particle ({len(virt)}) or per real particle "
+            f"({(~virt).sum()}), got shape {values.shape}"
+        )
+    if not np.all(np.isfinite(values)):
+        raise ValueError(f"{name} must be finite")
+    if values.shape[0] != len(virt):
+        full = np.full(len(virt), fill)
+        full[~virt] = values
+        values = full
+    return values
+
+
+def mirror_across(virtual_ids, real_ids, point, normal, spacing):
+    """Makes each virtual particle of ``virtual_ids`` mirror (FracturingSphState.mirror)
+    the particle of ``real_ids`` at its reflection in the plane through ``point`` with
+    normal ``normal`` (within 0.75 ``spacing``; :func:`hmsph.samples.mirror_indices`), for
+    walls other than a sample's base (a clamp, a grip). Returns how many got a mirror."""
+    from hmsph.samples import mirror_indices
+
+    O, w = _yade()
+    ids = [int(i) for i in virtual_ids] + [int(i) for i in real_ids]
+    pos = np.array([tuple(O.bodies[i].state.pos) for i in ids])
+    virt = np.zeros(len(ids), dtype=bool)
+    virt[: len(virtual_ids)] = True
+    found = 0
+    for k, m in enumerate(mirror_indices(pos, virt, point, normal, spacing)):
+        if m >= 0:
+            O.bodies[ids[k]].state.mirror = ids[m]
+            found += 1
+    return found
 
 
 def engines(damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0), verlet=-0.1):

@@ -177,3 +177,56 @@ def test_material_validation(field, value):
     kwargs[field] = value
     with pytest.raises(ValueError, match=field):
         mat.Material(**kwargs)
+
+
+def test_weibull_modulus_gives_the_asked_coefficient_of_variation():
+    for cov, m_expected in ((0.1, 12.153), (0.2, 5.797)):
+        m = mat.weibull_modulus(cov)
+        assert m == pytest.approx(m_expected, abs=1e-3)
+        g1, g2 = math.gamma(1 + 1 / m), math.gamma(1 + 2 / m)
+        assert math.sqrt(g2 / g1**2 - 1) == pytest.approx(cov, rel=1e-6)
+    with pytest.raises(ValueError, match="scatter"):
+        mat.weibull_modulus(1.5)
+
+
+def test_strength_field_has_the_asked_statistics_and_is_reproducible():
+    from scipy import stats
+
+    rng = np.random.default_rng(0)
+    x = rng.uniform(0, 0.2, size=(20000, 3))
+    f = mat.strength_field(x, 0.15, seed=7)
+    # mean 1, CoV 0.15: sampling errors of 20000 draws are 0.1 % and 0.5 %
+    assert f.mean() == pytest.approx(1.0, abs=0.004)
+    assert f.std() / f.mean() == pytest.approx(0.15, rel=0.03)
+    # and Weibull: Kolmogorov-Smirnov against the distribution asked for
+    m = mat.weibull_modulus(0.15)
+    scale = 1 / math.gamma(1 + 1 / m)
+    assert stats.kstest(f, "weibull_min", args=(m, 0, scale)).pvalue > 0.01
+    # same seed: the same bits; another seed: another field
+    assert np.array_equal(f, mat.strength_field(x, 0.15, seed=7))
+    assert not np.array_equal(f, mat.strength_field(x, 0.15, seed=8))
+    assert np.all(mat.strength_field(x, 0.0) == 1.0)
+
+
+def test_correlated_strength_field_keeps_its_marginal_and_decays_over_the_length():
+    # a lattice of 2 mm points; the correlation of the underlying Gaussian field at
+    # l_c = 6 mm is exp(-(r/l_c)^2): 0.89 at 2 mm, 0.64 at 4 mm, 0.37 at 6 mm
+    g = np.arange(12) * 0.002
+    x = np.array(np.meshgrid(g, g, g[:6], indexing="ij")).reshape(3, -1).T
+    fields = np.array([mat.strength_field(x, 0.1, correlation_length=0.006, seed=s) for s in range(200)])
+    from scipy.special import ndtri
+
+    m = mat.weibull_modulus(0.1)
+    u = 1 - np.exp(-((fields * math.gamma(1 + 1 / m)) ** m))
+    z = ndtri(u)  # back to the Gaussian field
+    assert z.var(axis=0).mean() == pytest.approx(1.0, abs=0.03)  # unit variance at every point
+    centre = np.argmin(np.linalg.norm(x - x.mean(axis=0), axis=1))
+    d = np.linalg.norm(x - x[centre], axis=1)
+    corr = [np.mean(z[:, centre] * z[:, k]) for k in range(len(x))]
+    for r, expected in ((0.002, 0.89), (0.004, 0.64), (0.006, 0.37)):
+        near = [c for c, dd in zip(corr, d) if abs(dd - r) < 1e-6]
+        assert np.mean(near) == pytest.approx(expected, abs=0.12), r
+    with pytest.raises(ValueError, match="correlation_length"):
+        mat.strength_field(x, 0.1, correlation_length=-1)
+    with pytest.raises(ValueError, match="seed"):
+        mat.strength_field(x, 0.1, seed=-2)

@@ -196,3 +196,49 @@ def test_package_imports_without_yade():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "ok"
+
+
+def test_base_particles_mirror_the_real_particle_at_their_reflection():
+    bar = samples.werribee_bar(length=0.04, width=0.01, thickness=0.008, spacing=0.002)
+    m = bar.mirror_indices()
+    virt = bar.is_virtual
+    assert np.all(m[~virt] == -1)
+    pos = bar.positions
+    mirrored = np.flatnonzero(virt & (m >= 0))
+    # every virtual particle under the footprint (3 layers x 20 x 5 columns) has a mirror,
+    # exactly at its reflection (the lattices line up at this spacing)
+    assert len(mirrored) == 3 * bar.nx * bar.ny
+    reflected = pos[mirrored] * np.array([1, 1, -1])
+    assert np.abs(pos[m[mirrored]] - reflected).max() < 1e-12
+    # and those of the overhang have none
+    x0, x1, y0, y1 = bar.footprint
+    outside = virt & ((pos[:, 0] < x0) | (pos[:, 0] > x1) | (pos[:, 1] < y0) | (pos[:, 1] > y1))
+    assert outside.sum() > 0 and np.all(m[outside] == -1)
+
+
+def test_a_thin_sample_leaves_the_deepest_base_layer_without_a_mirror():
+    bar = samples.werribee_bar(length=0.04, width=0.01, thickness=0.004, spacing=0.002)  # 2 layers
+    m = bar.mirror_indices()
+    deepest = bar.is_virtual & (bar.layer == -3)
+    assert np.all(m[deepest] == -1)
+    assert np.count_nonzero(bar.is_virtual & (m >= 0)) == 2 * bar.nx * bar.ny
+
+
+def test_mirrors_accept_the_half_spacing_offset_of_the_base_columns():
+    # 0.8 mm: 313 real columns along the bar, 318 virtual ones: offset by half a spacing
+    bar = samples.werribee_bar(length=0.25, width=0.004, thickness=0.0024, spacing=0.0008)
+    m = bar.mirror_indices()
+    mirrored = np.flatnonzero(bar.is_virtual & (m >= 0))
+    d = bar.positions[m[mirrored]] - bar.positions[mirrored] * np.array([1, 1, -1])
+    assert np.abs(d[:, 0]).max() == pytest.approx(0.4e-3, rel=1e-6)
+    assert np.abs(d[:, 2]).max() < 1e-12
+    # 314 of the 318 virtual columns lie within half a spacing of one of the 313 real ones
+    assert len(mirrored) == 3 * (bar.nx + 1) * bar.ny
+
+
+def test_mirror_indices_name_bad_input():
+    bar = samples.werribee_bar(length=0.04, width=0.01, thickness=0.004, spacing=0.002)
+    with pytest.raises(ValueError, match="normal"):
+        samples.mirror_indices(bar.positions, bar.is_virtual, (0, 0, 0), (0, 0, 0), 0.002)
+    with pytest.raises(ValueError, match="spacing"):
+        samples.mirror_indices(bar.positions, bar.is_virtual, (0, 0, 0), (0, 0, 1), -1.0)
