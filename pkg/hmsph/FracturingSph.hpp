@@ -121,12 +121,13 @@ public:
         v(&FracturingSphMat::kernelCorrection, "kernelCorrection",
           "Whether the velocity gradient uses the Bonet-Lok kernel-gradient correction.");
         v(&FracturingSphMat::secondOrderCorrection, "secondOrderCorrection",
-          "Whether particles whose kernel support is cut (free surfaces, crack faces, edges; h |sum_j V_j grad W_ij| "
-          "> 0.02) use the second-order correction, exact for quadratic fields, instead of the Bonet-Lok one, exact for "
-          "linear fields only: at a free surface the latter gives the gradient a fraction of a spacing inside the "
-          "particle, so that a beam 8 particles thick bends with 0.90 of its stiffness (0.98 with this). Needs "
-          "kernelCorrection. Where the neighbourhood is too degenerate for it (a corner with few neighbours), the "
-          "particle keeps the Bonet-Lok correction.");
+          "Whether particles whose kernel support is cut (free surfaces, edges; h |sum_j V_j grad W_ij| > 0.02) use "
+          "the second-order correction, exact for quadratic fields, instead of the Bonet-Lok one, exact for linear "
+          "fields only: at a free surface the latter gives the gradient a fraction of a spacing inside the particle, so "
+          "that a beam 8 particles thick bends with 0.90 of its stiffness (0.98 with this). Needs kernelCorrection. "
+          "Where cracking has begun (the particle or one of its neighbours has damage) and where the neighbourhood is "
+          "too degenerate for it (a corner with few neighbours), the particle keeps the Bonet-Lok correction: a crack "
+          "face's neighbourhood changes abruptly, and second-order weights there made a cracking bar unstable.");
         v(&FracturingSphMat::hourglassControl, "hourglassControl",
           "Stiffness alpha_hg against the zero-energy (hourglass) modes of the particle discretisation, as a multiple of "
           "young [-], >= 0 (0 switches it off). SPH computes each particle's strain from its neighbours' motion, so "

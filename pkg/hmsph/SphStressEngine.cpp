@@ -275,20 +275,25 @@ void SphStressEngine::velocityGradients(int threads) {
         const long first = rowStart_[k], last = rowStart_[k + 1];
         Matrix3r moment = Matrix3r::Zero(), sum = Matrix3r::Zero();
         Vector3r zeroth = Vector3r::Zero();
+        bool damagedNearby = si.maxDamage > 0;
         for (long e = first; e < last; ++e) {
             const Neighbour& nb = neighbours_[e];
             const Kinematics& kj = kinematics_[nb.k];
             moment += hmsph::gradient_moment_term(kj.volume, kj.pos - ki.pos, nb.gradient);
             sum += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel, nb.gradient);
             zeroth += kj.volume * nb.gradient;
+            damagedNearby = damagedNearby || particles_[nb.k].state->maxDamage > 0;
         }
         const bool correct = p.material->kernelCorrection;
         si.correction = correct ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
                                 : Matrix3r(Matrix3r::Identity());
-        // A cut support (free surface, crack face, edge): h |sum_j V_j grad W_ij| is 0 in a
-        // full, regular neighbourhood and about 0.5 at a free surface.
+        // A cut support (free surface, edge): h |sum_j V_j grad W_ij| is 0 in a full, regular
+        // neighbourhood and about 0.5 at a free surface. Not where cracking has begun (the
+        // particle or a neighbour damaged): a crack face's neighbourhood changes abruptly
+        // and can be nearly degenerate, and there the second-order weights made the
+        // cracking bar unstable (a particle of a broken piece reached 91 m/s).
         const Real h = p.shape->smoothingLength;
-        if (correct && p.material->secondOrderCorrection && h * zeroth.norm() > kCutSupport) {
+        if (correct && p.material->secondOrderCorrection && !damagedNearby && h * zeroth.norm() > kCutSupport) {
             hmsph::Matrix9 a = hmsph::Matrix9::Zero();
             for (long e = first; e < last; ++e) {
                 const Neighbour& nb = neighbours_[e];
