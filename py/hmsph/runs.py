@@ -72,6 +72,7 @@ __all__ = [
 ]
 
 KINDS = ("bar", "disc")
+SHRINKAGE_FORMS = ("eigenstrain", "stress")  # SphShrinkageEngine.form
 
 _COMMON = {
     "spacing": 0.002,  # m, particle spacing dx
@@ -88,6 +89,7 @@ _COMMON = {
     "correlation_length": 0.0,  # m, correlation length of that scatter (0: per particle)
     "seed": 1,  # seed of the strength field
     "lattice_angle": 0.0,  # degrees, the particle lattice turned about the vertical
+    "shrinkage_form": "eigenstrain",  # SphShrinkageEngine.form: 'eigenstrain' or 'stress'
     "crack_threshold": 0.2,  # cracked = maxDamage > threshold or fully fractured
     "progress_period": 5.0,  # wall seconds between progress lines
     "out": None,  # output folder; None: default_out()
@@ -97,7 +99,13 @@ _COMMON = {
 DEFAULTS = {
     "bar": dict(_COMMON, length=0.25, width=0.03, thickness=0.008, shrinkage=-0.05, duration=0.3),
     "disc": dict(
-        _COMMON, diameter=0.064, thickness=0.008, top_shrinkage=-0.02, bottom_shrinkage=-0.01, duration=0.1
+        _COMMON,
+        diameter=0.064,
+        thickness=0.008,
+        top_shrinkage=-0.02,
+        bottom_shrinkage=-0.01,
+        duration=0.1,
+        shrinkage_form="stress",
     ),
 }
 
@@ -162,6 +170,8 @@ class Setup:
         else:
             geo = f"disc D {d['diameter']*1e3:g} mm x {d['thickness']*1e3:g} mm"
             load = f"shrinkage {self.shrinkage_top:+.4g} (top) to {self.shrinkage_bottom:+.4g} (bottom)"
+        if o["shrinkage_form"] == "stress":
+            load += " as shrinkage stress E x strain"
         return (
             f"{geo}, spacing {s.spacing*1e3:g} mm: {s.n_real} particles + {s.n_virtual} virtual "
             f"({s.nx} x {s.ny} x {s.nz}); {m.name}, E {m.young/1e6:.4g} MPa, sig_t "
@@ -207,6 +217,8 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     checks.non_negative("correlation_length", o["correlation_length"], "m")
     checks.integer("seed", o["seed"], 0)
     checks.number("lattice_angle", o["lattice_angle"])
+    if o["shrinkage_form"] not in SHRINKAGE_FORMS:
+        raise ValueError(f"shrinkage_form must be one of {SHRINKAGE_FORMS}, got {o['shrinkage_form']!r}")
     for name, minimum in (("threads", 1), ("vtk_every", 0), ("vtk_frames", 0)):
         if o[name] is not None or name == "vtk_frames":
             checks.integer(name, o[name], minimum)
@@ -398,11 +410,16 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     ids = hs.add_sample(setup.sample, mat, strength=setup.strength)
     if setup.kind == "bar":
         shrink = w.SphShrinkageEngine(
-            mode="uniform", finalShrinkage=setup.shrinkage_top, duration=o["duration"], label="sphShrinkage"
+            mode="uniform",
+            form=o["shrinkage_form"],
+            finalShrinkage=setup.shrinkage_top,
+            duration=o["duration"],
+            label="sphShrinkage",
         )
     else:
         shrink = w.SphShrinkageEngine(
             mode="linear",
+            form=o["shrinkage_form"],
             topShrinkage=setup.shrinkage_top,
             bottomShrinkage=setup.shrinkage_bottom,
             zBottom=setup.z_bottom,
@@ -549,7 +566,7 @@ def reanalyse(out, crack_threshold: float | None = None, *, write: bool = True) 
     )
     maps = maps_from_outputs(f, summ, thr)
     sample = summ["sample"]
-    measures = analysis.crack_measures(maps)
+    measures = analysis.crack_measures(maps, lattice_angle=par.get("lattice_angle", 0.0))
     summ["measures"] = measures
     par["crack_threshold"] = thr
     par["crack_rule"] = _crack_rule(thr)
@@ -662,9 +679,12 @@ def _parameters(r: Run) -> dict:
             "mass_scaling": f"density x {s.opts['density_scale']:g}: dt and all simulated times x "
             f"{math.sqrt(s.opts['density_scale']):.4g}",
             "loading": (
-                "uniform volumetric eigenstrain"
-                if s.kind == "bar"
-                else "volumetric eigenstrain linear over height (SphShrinkageEngine mode 'linear')"
+                ("uniform " if s.kind == "bar" else "linear over height (SphShrinkageEngine mode 'linear'): ")
+                + (
+                    "volumetric eigenstrain"
+                    if s.opts["shrinkage_form"] == "eigenstrain"
+                    else "shrinkage stress E x volumetric strain increment (SphShrinkageEngine form 'stress')"
+                )
             ),
             "shrinkage_top": s.shrinkage_top,
             "shrinkage_bottom": s.shrinkage_bottom,
@@ -722,7 +742,7 @@ def finish(r: Run, *, progress=say) -> dict:
     f = crack_fields(r)
     np.savez_compressed(out / "fields.npz", **{k: v for k, v in f.items()})
     maps = crack_maps(s, f)
-    measures = analysis.crack_measures(maps)
+    measures = analysis.crack_measures(maps, lattice_angle=s.opts["lattice_angle"])
     r.timings["outputs"] = time.time() - t0
     summ = summary(r, measures, f)
     n_tc = measures.get("n_transverse_cracks")
@@ -905,6 +925,14 @@ def argument_parser(kind: str, defaults: dict | None = None) -> argparse.Argumen
         default=d["lattice_angle"],
         help="angle of the particle lattice about the vertical [degrees], the outline unchanged "
         "(default %(default)g)",
+    )
+    a(
+        "--shrinkage-form",
+        choices=SHRINKAGE_FORMS,
+        default=d["shrinkage_form"],
+        help="how the shrinkage loads the particles: 'eigenstrain', the volumetric eigenstrain imposed; "
+        "'stress', the paper's shrinkage stress E x the strain's increment, i.e. 3 (1 - 2 nu) x that "
+        "eigenstrain (default %(default)s)",
     )
     a(
         "--crack-threshold",

@@ -429,3 +429,42 @@ def test_crack_along_the_edge(bar):
     assert (r["n_segments"], r["n_boundary_ends"], r["n_junctions"]) == (1, 2, 0)
     assert r["n_clods"] == 1
     assert r["n_transverse_cracks"] == 0
+
+
+def test_crack_angle_of_a_tilted_band_is_its_slope():
+    """A straight band across a bar, advancing 1 pixel along it every 4 pixels across:
+    atan(1/4) = 14.04 degrees from transverse; the same band flipped gives -14.04."""
+    from hmsph.analysis.measures import crack_angle
+
+    comp = np.zeros((60, 21), dtype=bool)
+    for j in range(21):
+        comp[20 + j // 4, j] = True
+    assert crack_angle(comp, 0) == pytest.approx(math.degrees(math.atan(0.25)), abs=0.5)
+    assert crack_angle(comp[::-1], 0) == pytest.approx(-math.degrees(math.atan(0.25)), abs=0.5)
+    assert crack_angle(comp.T, 1) == pytest.approx(math.degrees(math.atan(0.25)), abs=0.5)
+    straight = np.zeros((60, 21), dtype=bool)
+    straight[30, :] = True
+    assert crack_angle(straight, 0) == 0.0
+
+
+def test_orientation_histogram_of_lines_at_known_angles():
+    """Long lines at 0, 30 and 90 degrees fall in their bins; lines at 0 and 90 are all
+    near a lattice axis, a line at 22.5 degrees is not; a reference angle shifts them."""
+    from hmsph.analysis.measures import orientation_histogram
+
+    def line(angle, n=200):
+        img = np.zeros((n, n), dtype=bool)
+        u = np.array([math.cos(math.radians(angle)), math.sin(math.radians(angle))])
+        for t in np.linspace(-80, 80, 2000):
+            i, j = np.round(n / 2 + t * u).astype(int)
+            img[i, j] = True
+        return img
+
+    for angle, expected_bin in ((0, 0), (30, 2), (90, 6)):
+        h = orientation_histogram(line(angle))
+        assert int(np.argmax(h["counts"])) == expected_bin
+    assert orientation_histogram(line(0))["axis_fraction"] == pytest.approx(1.0)
+    assert orientation_histogram(line(90))["axis_fraction"] == pytest.approx(1.0)
+    assert orientation_histogram(line(22.5))["axis_fraction"] < 0.2
+    shifted = orientation_histogram(line(30), reference_deg=30)
+    assert int(np.argmax(shifted["counts"])) == 0

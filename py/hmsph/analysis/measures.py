@@ -3,6 +3,7 @@ nodes, clods, depths; for bars, the transverse cracks and their spacing."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -153,6 +154,7 @@ class _BarView:
         depth = self.maps.column_depth[comp]
         return {
             "position": float(self.coords[along].mean()),
+            "angle_deg": crack_angle(comp, self.axis),
             "band": [float(self.coords[along.min()]), float(self.coords[along.max()])],
             "span": float(rows / self.rows_total),
             "area": float(comp.sum() * dx * dx),
@@ -177,6 +179,60 @@ class _BarView:
         comp = np.zeros(self.img.shape, dtype=bool)
         comp[lo : hi + 1] = blab == lab
         return np.moveaxis(comp, 0, self.axis)
+
+
+def crack_angle(comp, axis: int) -> float:
+    """The angle [degrees] of a transverse crack (a boolean image) from the direction
+    across the bar, whose length lies along image ``axis``: the slope of the least-squares
+    line of the pixels' coordinate along the bar against their coordinate across it, in
+    (-90, 90); 0 for a crack straight across, positive when it advances along the bar
+    while crossing it."""
+    ij = np.nonzero(comp)
+    along, across = ij[axis].astype(float), ij[1 - axis].astype(float)
+    a = across - across.mean()
+    if not np.any(a):
+        return 0.0
+    slope = float(np.dot(a, along - along.mean()) / np.dot(a, a))
+    return math.degrees(math.atan(slope))
+
+
+def orientation_histogram(skel, *, bins=12, radius=2, reference_deg=0.0):
+    """The orientations of a crack skeleton (boolean image): for every skeleton pixel, the
+    principal direction of the skeleton pixels within ``radius`` pixels (a (2r+1)^2
+    window), as an angle in [0, 180) degrees from image axis 0 towards axis 1, less
+    ``reference_deg`` (the lattice's angle, so that 0 and 90 are its axes). Pixels whose
+    window is not elongated (a junction, an isolated pixel: the two principal spreads
+    within a factor 2) are left out.
+
+    Returns ``counts`` (pixels per bin of 180/bins degrees, the first bin centred on 0),
+    ``edges_deg`` and ``axis_fraction``: the fraction of the counted pixels within
+    22.5/2 degrees of a lattice axis or diagonal (0, 45, 90, 135), which is 0.5 for
+    orientations with no preference."""
+    skel = np.asarray(skel, dtype=bool)
+    pts = np.argwhere(skel)
+    width = 180.0 / bins
+    counts = np.zeros(bins, dtype=int)
+    angles = []
+    for i, j in pts:
+        lo_i, lo_j = max(i - radius, 0), max(j - radius, 0)
+        w = np.argwhere(skel[lo_i : i + radius + 1, lo_j : j + radius + 1]).astype(float)
+        if len(w) < 3:
+            continue
+        w -= w.mean(axis=0)
+        evals, evecs = np.linalg.eigh(w.T @ w)
+        if evals[1] < 4.0 * max(evals[0], 1e-12):
+            continue
+        v = evecs[:, 1]
+        angles.append((math.degrees(math.atan2(v[1], v[0])) - reference_deg) % 180.0)
+    a = np.array(angles)
+    if len(a):
+        counts = np.bincount(((a + width / 2) // width).astype(int) % bins, minlength=bins)
+        near = np.minimum(a % 45.0, 45.0 - a % 45.0) <= 45.0 / 4
+        axis_fraction = float(near.mean())
+    else:
+        axis_fraction = None
+    edges = [(k - 0.5) * width for k in range(bins + 1)]
+    return {"counts": [int(c) for c in counts], "edges_deg": edges, "axis_fraction": axis_fraction}
 
 
 def _spanning_components(bar: _BarView) -> list:
@@ -272,6 +328,7 @@ def crack_measures(
     min_clod_pixels=1,
     close_gaps=0,
     transverse_rule="oriented",
+    lattice_angle=0.0,
 ) -> dict:
     """CIAS-style measures of a :class:`CrackMaps` (definitions in doc/analysis.md).
 
@@ -292,6 +349,9 @@ def crack_measures(
             before measuring, to bridge one-pixel gaps in cracks mapped from an
             irregular packing (like CIAS's crack bridging); 0 (default) measures the
             map as it is. The closed map is used for every measure.
+        lattice_angle: angle of the particle lattice from image axis 0 [degrees]: the
+            skeleton's orientation histogram (``orientation``,
+            :func:`orientation_histogram`) is taken from it.
 
     Returns:
         A dict of plain floats, ints, lists and None (JSON-ready). Lengths in m, areas
@@ -304,6 +364,9 @@ def crack_measures(
     if close_gaps:
         maps = _closed(maps, int(close_gaps))
     out = _map_measures(maps, spur_length, min_clod_pixels)
+    out["orientation"] = orientation_histogram(
+        skeletonize(maps.top, maps.inside), reference_deg=lattice_angle
+    )
     axis = _bar_axis(maps.inside, bar_axis)
     out["bar_axis"] = axis
     out.update(_bar_measures(maps, axis, min_span, transverse_rule))
@@ -313,6 +376,7 @@ def crack_measures(
         "spur_length": int(spur_length),
         "min_clod_pixels": int(min_clod_pixels),
         "close_gaps": int(close_gaps),
+        "lattice_angle_deg": float(lattice_angle),
         "crack_connectivity": 8,
         "clod_connectivity": 4,
     }
@@ -382,6 +446,8 @@ def _bar_measures(maps: CrackMaps, axis, min_span, rule) -> dict:
     if axis is None:
         return {
             "n_transverse_cracks": None,
+            "transverse_angle_mean_deg": None,
+            "transverse_angle_max_deg": None,
             "transverse_crack_positions_m": None,
             "transverse_spacing_mean_m": None,
             "transverse_spacing_ends_m": None,
@@ -392,9 +458,12 @@ def _bar_measures(maps: CrackMaps, axis, min_span, rule) -> dict:
     cols = np.nonzero(maps.inside.any(axis=1 - axis))[0]
     bar_length = float((cols.max() - cols.min() + 1) * maps.spacing) if len(cols) else 0.0
     positions = [c["position"] for c in cracks]
+    angles = [abs(c["angle_deg"]) for c in cracks]
     n = len(cracks)
     return {
         "n_transverse_cracks": n,
+        "transverse_angle_mean_deg": float(np.mean(angles)) if n else None,
+        "transverse_angle_max_deg": float(np.max(angles)) if n else None,
         "transverse_crack_positions_m": positions,
         "transverse_spacing_mean_m": float(np.mean(np.diff(positions))) if n >= 2 else None,
         "transverse_spacing_ends_m": bar_length / (n + 1),
