@@ -73,7 +73,9 @@ _LABEL = {"SPH": "Fracturing SPH (hmsph)", "DEM": "DEM (YADE JCFpm)"}
 #: The options both scripts take, under the same name (lengths in mm on the command
 #: line), in the order of the DEM's options: those of :data:`hmsph.dem.DEFAULTS` that
 #: :data:`hmsph.runs.DEFAULTS` ["bar"] has too, but the output folder.
-SHARED = tuple(k for k in dem.DEFAULTS if k in runs.DEFAULTS["bar"] and k != "out")
+#: ``seed`` is left out: the DEM's draws its packing, the SPH's its strength field, so
+#: each goes to its own model (``--dem-args``, ``--sph-args``).
+SHARED = tuple(k for k in dem.DEFAULTS if k in runs.DEFAULTS["bar"] and k not in ("out", "seed"))
 
 #: Defaults (SI), given to both models: the SPH bar's (doc/werribee.md), except that
 #: each run gets 2 threads and prints a progress line every 10 s.

@@ -83,9 +83,7 @@ def test_time_stepper_sets_the_cfl_step():
     O.bodies[0].state.vel = (cp, 0, 0)  # a particle as fast as the wave about halves the step
     O.step()
     # c_p at each particle's current density (the fast particle strains its neighbours)
-    expected = min(
-        0.4 * h / (math.sqrt((K + 4 * G / 3) / b.state.rho) + cp) for b in O.bodies
-    )
+    expected = min(0.4 * h / (math.sqrt((K + 4 * G / 3) / b.state.rho) + cp) for b in O.bodies)
     assert O.dt == pytest.approx(expected, rel=1e-6)
     assert O.dt == pytest.approx(0.4 * h / (2 * cp), rel=0.1)
 
