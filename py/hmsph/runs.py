@@ -716,6 +716,8 @@ def _sph_details(r: Run, fields: dict) -> dict:
         "severed_pairs": int(st.nSevered),
         "solver_failures": int(st.nSolverFailures),
         "max_damage_now": float(st.maxDamage),
+        "dissipated_energy_J": float(np.sum(fields["dissipated"])) if "dissipated" in fields else None,
+        "bottom_layer": _bottom_layer(r, fields),
         "first_crack_time_s": c.first_crack_time,
         "first_full_fracture_shrinkage": c.first_full,
         "dt_last_s": float(O.dt),
@@ -724,6 +726,23 @@ def _sph_details(r: Run, fields: dict) -> dict:
         "history": c.history,
         "timings_s": r.timings,
         "plugin": r.plugin,
+    }
+
+
+def _bottom_layer(r: Run, fields: dict) -> dict:
+    """The real particles next to the base: how many, and the fraction of them fully
+    fractured along a crack whose normal is within 45 degrees of vertical (the soil
+    parted from the base: an interface crack)."""
+    z = np.asarray(fields["refPos"])[:, 2]
+    bottom = z < z.min() + 0.5 * r.setup.sample.spacing
+    n = np.asarray(fields["crackNormal"])[bottom]
+    broken = np.asarray(fields["fullFractures"])[bottom] > 0
+    parted = broken & (np.abs(n[:, 2]) > np.sqrt(0.5))
+    count = int(bottom.sum())
+    return {
+        "particles": count,
+        "fully_fractured_fraction": float(broken.mean()) if count else 0.0,
+        "parted_fraction": float(parted.mean()) if count else 0.0,
     }
 
 

@@ -203,7 +203,9 @@ def particles():
 
 def fields(include_boundary=False):
     """Per-particle numpy arrays of the current scene: id, pos, refPos, vel, stress (N x 3 x 3),
-    damage, maxDamage, fullFractures, crackActive, crackNormal, opening, isBoundary."""
+    damage, maxDamage, fullFractures, crackActive, crackNormal, opening, isBoundary, shrinkage,
+    strengthFactor, and ``dissipated``: the energy the particle's cracks dissipated [J]
+    (FracturingSphState.dissipation x crackArea)."""
     O, w = _yade()
     out = {
         k: []
@@ -221,6 +223,8 @@ def fields(include_boundary=False):
             "opening",
             "isBoundary",
             "shrinkage",
+            "strengthFactor",
+            "dissipated",
         )
     }
     for b in O.bodies:
@@ -243,4 +247,6 @@ def fields(include_boundary=False):
         out["opening"].append(s.crackOpening)
         out["isBoundary"].append(s.isBoundary)
         out["shrinkage"].append(s.shrinkage)
+        out["strengthFactor"].append(s.strengthFactor)
+        out["dissipated"].append(s.dissipation * s.crackArea)
     return {k: np.asarray(v) for k, v in out.items()}

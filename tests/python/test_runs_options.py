@@ -43,6 +43,8 @@ def test_default_disc_setup():
     assert s.z_bottom == pytest.approx(0.001)
     assert s.z_top == pytest.approx(0.007)
     assert s.base_material.young == 4e6
+    assert s.opts["shrinkage_form"] == "stress"  # the paper's shrinkage stress; the bars' eigenstrain
+    assert runs.prepare("bar").opts["shrinkage_form"] == "eigenstrain"
 
 
 @pytest.mark.parametrize(
@@ -58,6 +60,11 @@ def test_default_disc_setup():
         ("bar", {"nonsense": 1}, "nonsense"),
         ("disc", {"bottom_shrinkage": 0.0}, "bottom_shrinkage"),
         ("disc", {"thickness": float("inf")}, "thickness"),
+        ("disc", {"shrinkage_form": "pressure"}, "shrinkage_form"),
+        ("bar", {"strength_scatter": 0.001}, "strength_scatter"),
+        ("bar", {"correlation_length": -0.001}, "correlation_length"),
+        ("bar", {"seed": -1}, "seed"),
+        ("bar", {"lattice_angle": float("nan")}, "lattice_angle"),
         ("cube", {}, "kind"),
     ],
 )

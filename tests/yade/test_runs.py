@@ -143,8 +143,11 @@ def test_tiny_disc_linear_shrinkage(tmp_path):
     f = np.load(out / "fields.npz")
     z = f["refPos"][:, 2]
     top, bottom = z > z.max() - 1e-9, z < z.min() + 1e-9
-    assert np.allclose(f["shrinkage"][top], -0.02)
-    assert np.allclose(f["shrinkage"][bottom], -0.01)
+    # the discs' default loading is the paper's shrinkage stress E x strain: the
+    # eigenstrain 3 (1 - 2 nu) x the strain, nu = 0.2 for the disc material
+    assert "shrinkage stress" in summ["parameters"]["loading"]
+    assert np.allclose(f["shrinkage"][top], -0.02 * 1.8)
+    assert np.allclose(f["shrinkage"][bottom], -0.01 * 1.8)
     check_vtk(out, summ["particles"])
     check_png(out / "sph_crack_maps.png", (400, 1000))
 

@@ -104,3 +104,28 @@ def test_notched_bar_cracks_at_the_notch_and_dissipates_G_I(dx, measured):
     # and most of the energy (80 %) went into the two columns on either side of the notch
     near = sum(s.dissipation * s.crackArea for s in real_states() if abs(s.refPos[0] - L / 2) < 1.1 * dx)
     assert near >= 0.8 * history[-1][1]
+
+
+def test_a_breaking_bar_stays_quiet(measured, tmp_path):
+    """A short Werribee bar (30 x 30 x 8 mm at dx = 2 mm) shrunk by -5 % over 0.3 s with
+    the runs' defaults breaks into pieces: hundreds of particles fracture fully, their
+    pairs are cut, crack faces appear. Nothing may fly off. With the second-order
+    gradient correction at crack faces (the particle or a neighbour damaged) a piece
+    reached 16 m/s in this bar (91 m/s, and a stopped run, in the default 250 mm bar);
+    with it left to undamaged neighbourhoods the fastest particle stays below 0.02 m/s,
+    about the speed of the shrinkage itself."""
+    import hmsph.runs as runs
+
+    setup = runs.prepare(
+        "bar", dict(length=0.03, vtk_frames=0, threads=1, progress_period=1e3, out=str(tmp_path))
+    )
+    runs.build(setup, progress=lambda *a: None)
+    vmax = 0.0
+    while O.iter < setup.steps_estimate:
+        O.run(25, True)
+        vmax = max(vmax, max(b.state.vel.norm() for b in O.bodies))
+    fractured = sum(1 for s in real_states() if s.fullFractures > 0)
+    measured("short bar: fastest particle over the run [m/s]", vmax)
+    measured("short bar: particles fully fractured", fractured)
+    assert fractured > 100
+    assert vmax < 0.05

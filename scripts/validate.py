@@ -1,0 +1,306 @@
+"""The validation runner: runs the trend cases, asserts each trend with its tolerance, and
+writes the tables and figures of doc/validation.md with the commit they came from.
+
+    yade -n -x scripts/validate.py            # every case (hours on two cores)
+    yade -n -x scripts/validate.py --quick    # coarse bars of 8, 12 and 16 mm (minutes)
+    python3 scripts/validate.py --quick       # the same, without a yade of its own
+
+Each case runs scripts/werribee.py or scripts/disc.py in a child YADE process (the build
+tree's yade-hmsph, $HMSPH_YADE or --yade), one after the other; a case whose summary.json
+exists is not run again (--redo runs it again). Then every trend whose cases all ran is
+checked, and the run exits with 1 when one fails (2 when a case could not run).
+
+The trends (the name, what is asserted, and its tolerance):
+
+- ``bar-thickness``: thinner bars crack more densely: the transverse-crack count does not
+  grow with the thickness (8 -> 12 -> 16 mm), falls from 8 to 16 mm, and the mean
+  crack spacing grows from 8 to 16 mm;
+- ``disc-thickness``: thinner discs crack more densely: the crack length per area and the
+  crack intensity factor fall from 4 to 8 to 16 mm, and the top cracks at every thickness;
+- ``rate``: doubling the shrinkage ramp of the default bar moves its crack count and mean
+  spacing by at most 10 %;
+- ``lattice``: the bar's lattice turned by 45 degrees changes the crack count and mean
+  spacing by at most 15 %, and the cracks cross the bar within 5 degrees of transverse
+  (mean over the cracks) at both angles.
+
+The damping study (0.3 / 0.6 / 0.8 at the default ramp) is tabulated, not asserted.
+Outputs in --out (default out/validate, or out/validate-quick): one folder per case,
+``results.json`` (the rows, the trends with their verdicts, the commit),
+``validation.md`` (the tables) and ``thickness.png``.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "py"))
+
+from hmsph.framework import child  # noqa: E402
+from hmsph.framework import summary as run_summary  # noqa: E402
+from hmsph.framework.progress import say  # noqa: E402
+
+_spec = importlib.util.spec_from_file_location("thickness_study", ROOT / "scripts" / "thickness_study.py")
+study = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(study)
+
+RATE_TOLERANCE = 0.10
+LATTICE_TOLERANCE = 0.15
+ANGLE_TOLERANCE_DEG = 5.0
+
+
+def cases(quick: bool) -> dict:
+    """name -> (kind, options of the script's command line, in its units: mm, s, degrees)."""
+    if quick:
+        # 3 mm: 3, 4 and 5 layers; half the bar's length, the same width
+        base = {"spacing": 3, "length": 125, "vtk-frames": 0}
+        return {f"bar-h{h}": ("bar", dict(base, thickness=h)) for h in (9, 12, 15)}
+    c = {f"bar-h{h}": ("bar", {"thickness": h}) for h in (8, 12, 16)}
+    c.update({f"disc-h{h}": ("disc", {"thickness": h}) for h in (4, 8, 16)})
+    c["bar-h8-ramp0.6"] = ("bar", {"thickness": 8, "duration": 0.6})
+    c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
+    c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
+    c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
+    return c
+
+
+def trends(quick: bool) -> dict:
+    """name -> the cases it needs."""
+    if quick:
+        return {"bar-thickness": ["bar-h9", "bar-h12", "bar-h15"]}
+    return {
+        "bar-thickness": ["bar-h8", "bar-h12", "bar-h16"],
+        "disc-thickness": ["disc-h4", "disc-h8", "disc-h16"],
+        "rate": ["bar-h8", "bar-h8-ramp0.6"],
+        "lattice": ["bar-h8", "bar-h8-lattice45"],
+    }
+
+
+def row(case, kind, opts, summ) -> dict:
+    """The study's row of a case, with the crack angles and the lattice-axis fraction."""
+    r = study.row(case, kind, float(opts["thickness"]), summ["parameters"]["spacing"] * 1e3, summ)
+    m = summ["measures"]
+    r["options"] = opts
+    r["duration_s"] = summ["parameters"]["duration"]
+    r["damping"] = summ["parameters"]["damping"]
+    r["lattice_angle_deg"] = summ["parameters"].get("lattice_angle", 0.0)
+    r["angle_mean_deg"] = m.get("transverse_angle_mean_deg")
+    r["angle_max_deg"] = m.get("transverse_angle_max_deg")
+    r["axis_fraction"] = (m.get("orientation") or {}).get("axis_fraction")
+    r["length_per_area_per_m"] = m["total_crack_length_m"] / m["total_area_m2"] if m["total_area_m2"] else 0.0
+    r["plugin"] = summ.get("sph", {}).get("plugin")
+    r.update(energy_per_crack_area(summ))
+    return r
+
+
+def energy_per_crack_area(summ) -> dict:
+    """The energy the cracks dissipated over G_I x the area of the macroscopic cracks:
+    the transverse cracks (bar width x their mean depth) and the part of the base the
+    soil parted from (the bottom layer's parted fraction x the footprint). About 1 when
+    the cracks dissipate G_I per unit area and nothing else dissipates; more when damage
+    spreads beyond them. None where the summary lacks what it needs (a disc, an older run)."""
+    sph, m = summ.get("sph", {}), summ["measures"]
+    e, bottom = sph.get("dissipated_energy_J"), sph.get("bottom_layer")
+    cracks = m.get("transverse_cracks")
+    none = {"dissipated_J": e, "crack_area_mm2": None, "energy_per_area_over_GI": None}
+    if e is None or bottom is None or cracks is None:
+        return dict(none, bottom_parted_fraction=None if bottom is None else bottom["parted_fraction"])
+    dims = summ["sample"]["dims_m"]
+    area = sum(dims["width"] * c["depth_mean"] for c in cracks)
+    area += bottom["parted_fraction"] * dims["length"] * dims["width"]
+    g = summ["parameters"]["material"]["G_I"]
+    return {
+        "dissipated_J": e,
+        "crack_area_mm2": 1e6 * area,
+        "energy_per_area_over_GI": e / (g * area) if area > 0 else None,
+        "bottom_parted_fraction": bottom["parted_fraction"],
+    }
+
+
+def _within(a, b, tol) -> tuple:
+    """Relative difference |a - b| / b and whether it is within tol (False if undefined)."""
+    if a is None or b is None or b == 0:
+        return None, False
+    d = abs(a - b) / abs(b)
+    return d, d <= tol
+
+
+def check(name: str, rows: dict, needed: list) -> dict:
+    """The verdict of one trend: {"trend", "passed", "what"} from the rows of its cases
+    (``needed``, as :func:`trends` lists them)."""
+    if name == "bar-thickness":
+        r = sorted((rows[c] for c in needed), key=lambda x: x["thickness_mm"])
+        n = [x["transverse_cracks"] for x in r]
+        s = [x["transverse_spacing_mm"] for x in r]
+        ok = (
+            all(a >= b for a, b in zip(n, n[1:]))
+            and n[0] > n[-1]
+            and None not in (s[0], s[-1])
+            and s[-1] > s[0]
+        )
+        what = (
+            f"transverse cracks {n} (non-increasing, first > last); mean spacing {_fmt(s)} mm (last > first)"
+        )
+    elif name == "disc-thickness":
+        r = sorted((rows[c] for c in needed), key=lambda x: x["thickness_mm"])
+        q = [x["length_per_area_per_m"] for x in r]
+        cif = [x["cif"] for x in r]
+        ok = all(a > b for a, b in zip(q, q[1:])) and all(a > b for a, b in zip(cif, cif[1:])) and min(q) > 0
+        what = f"crack length per area {_fmt(q)} 1/m and CIF {_fmt(cif, 3)} (both falling, none zero)"
+    elif name == "rate":
+        a, b = (rows[c] for c in needed)
+        dn, okn = _within(a["transverse_cracks"], b["transverse_cracks"], RATE_TOLERANCE)
+        ds, oks = _within(a["transverse_spacing_mm"], b["transverse_spacing_mm"], RATE_TOLERANCE)
+        ok = okn and oks
+        what = (
+            f"ramp {a['duration_s']:g} -> {b['duration_s']:g} s: count {a['transverse_cracks']} -> "
+            f"{b['transverse_cracks']} ({_pct(dn)}), spacing {_fmt([a['transverse_spacing_mm']])} -> "
+            f"{_fmt([b['transverse_spacing_mm']])} mm ({_pct(ds)}); tolerance {RATE_TOLERANCE:.0%}"
+        )
+    elif name == "lattice":
+        a, b = (rows[c] for c in needed)
+        dn, okn = _within(b["transverse_cracks"], a["transverse_cracks"], LATTICE_TOLERANCE)
+        ds, oks = _within(b["transverse_spacing_mm"], a["transverse_spacing_mm"], LATTICE_TOLERANCE)
+        angles = [x["angle_mean_deg"] for x in (a, b)]
+        oka = None not in angles and max(angles) <= ANGLE_TOLERANCE_DEG
+        ok = okn and oks and oka
+        what = (
+            f"lattice 0 -> 45 deg: count {a['transverse_cracks']} -> {b['transverse_cracks']} ({_pct(dn)}), "
+            f"spacing ({_pct(ds)}), tolerance {LATTICE_TOLERANCE:.0%}; mean crack angle {_fmt(angles)} deg "
+            f"(<= {ANGLE_TOLERANCE_DEG:g})"
+        )
+    else:
+        raise ValueError(f"unknown trend {name!r}")
+    return {"trend": name, "passed": bool(ok), "what": what}
+
+
+def _fmt(values, digits=1):
+    return "[" + ", ".join("-" if v is None else f"{v:.{digits}f}" for v in values) + "]"
+
+
+def _pct(d):
+    return "-" if d is None else f"{100 * d:.1f} %"
+
+
+def commit() -> str:
+    """The commit the cases ran on, with '+changes' when the tree differs from it."""
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown (not a git checkout)"
+    return head + ("+changes" if dirty else "")
+
+
+def command(yade, kind, opts, folder, threads):
+    script = ROOT / "scripts" / ("werribee.py" if kind == "bar" else "disc.py")
+    args = []
+    for k, v in opts.items():
+        args += [f"--{k}", f"{v:g}" if isinstance(v, (int, float)) else str(v)]
+    args += ["--out", str(folder), "--threads", str(threads), "--progress-period", "60"]
+    return child.script_command(yade, script, args)
+
+
+def markdown(rows: list, verdicts: list, head: str) -> str:
+    lines = [f"Cases and trends of `scripts/validate.py`, commit {head}.", "", study.table(rows), ""]
+    lines += [
+        "| case | ramp [s] | damping | lattice [deg] | mean / max crack angle [deg] | lattice-axis fraction "
+        "| bottom layer parted | dissipated / (G_I x crack area) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        ang = "-" if r["angle_mean_deg"] is None else f"{r['angle_mean_deg']:.1f} / {r['angle_max_deg']:.1f}"
+        ax = "-" if r["axis_fraction"] is None else f"{r['axis_fraction']:.2f}"
+        ramp, lattice = r["duration_s"], r["lattice_angle_deg"]
+        parted, ratio = r.get("bottom_parted_fraction"), r.get("energy_per_area_over_GI")
+        parted = "-" if parted is None else f"{100 * parted:.0f} %"
+        ratio = "-" if ratio is None else f"{ratio:.2f}"
+        lines.append(
+            f"| {r['case']} | {ramp:g} | {r['damping']:g} | {lattice:g} | {ang} | {ax} | {parted} | {ratio} |"
+        )
+    lines += ["", "| trend | verdict | measured |", "|---|---|---|"]
+    for v in verdicts:
+        lines.append(f"| {v['trend']} | {'passed' if v['passed'] else 'FAILED'} | {v['what']} |")
+    return "\n".join(lines) + "\n"
+
+
+def argument_parser():
+    p = argparse.ArgumentParser(prog="scripts/validate.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--quick", action="store_true", help="coarse bars of 9, 12 and 15 mm only (minutes)")
+    p.add_argument("--out", default=None, help="output folder (default out/validate or out/validate-quick)")
+    p.add_argument("--cases", nargs="+", default=None, help="run only these cases (default: all)")
+    p.add_argument(
+        "--yade", default=None, help="YADE command of the cases (default: see hmsph.framework.child)"
+    )
+    p.add_argument("--threads", type=int, default=2, help="threads of each case (default 2)")
+    p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
+    p.add_argument("--dry-run", action="store_true", help="print the commands only")
+    return p
+
+
+def main(argv=None) -> int:
+    a = argument_parser().parse_args(argv)
+    all_cases = cases(a.quick)
+    wanted = a.cases or list(all_cases)
+    unknown = [c for c in wanted if c not in all_cases]
+    if unknown:
+        argument_parser().error(f"unknown case(s) {', '.join(unknown)}; known: {', '.join(all_cases)}")
+    out = Path(a.out or ("out/validate-quick" if a.quick else "out/validate"))
+    yade = child.yade_command(a.yade)
+    head = commit()
+    rows, failed = {}, []
+    for case in all_cases:
+        kind, opts = all_cases[case]
+        folder = out / case
+        cmd = command(yade, kind, opts, folder, a.threads)
+        if a.dry_run:
+            print(" ".join(shlex.quote(c) for c in cmd))
+            continue
+        if case in wanted and (a.redo or not (folder / "summary.json").is_file()):
+            say(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}")
+            ran = child.run(cmd, on_line=say, log=None)
+            if ran.returncode != 0:
+                print(f"== {case} failed ({ran.reason})", file=sys.stderr)
+                failed.append(case)
+                continue
+            say(f"== {case} done in {ran.wall_s:.0f} s")
+        if (folder / "summary.json").is_file():
+            rows[case] = row(case, kind, opts, run_summary.load(folder / "summary.json"))
+    if a.dry_run:
+        return 0
+    verdicts = []
+    for name, needed in trends(a.quick).items():
+        if all(c in rows for c in needed):
+            verdicts.append(check(name, rows, needed))
+    out.mkdir(parents=True, exist_ok=True)
+    result = {"commit": head, "quick": a.quick, "rows": list(rows.values()), "trends": verdicts}
+    (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
+    text = markdown(list(rows.values()), verdicts, head)
+    (out / "validation.md").write_text(text)
+    study.plot(list(rows.values()), out / "thickness.png")
+    print(text)
+    for v in verdicts:
+        print(f"{'passed' if v['passed'] else 'FAILED'}: {v['trend']}: {v['what']}")
+    if failed:
+        print(f"cases that did not run: {' '.join(failed)}", file=sys.stderr)
+        return 2
+    return 0 if all(v["passed"] for v in verdicts) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

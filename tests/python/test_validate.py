@@ -1,0 +1,124 @@
+"""scripts/validate.py without running YADE: each trend's verdict on rows that satisfy it
+and on rows that break it by a known margin, and the exit codes from fake summaries."""
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+spec = importlib.util.spec_from_file_location("validate", ROOT / "scripts" / "validate.py")
+validate = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(validate)
+
+
+def fake_summary(kind, h, n, *, spacing_mm=None, cif=0.1, length=None, duration=0.3, angle=1.0, lattice=0.0):
+    area = 0.25 * 0.03 if kind == "bar" else 3.2e-3
+    sp = 0.25 / (n + 1) if spacing_mm is None else spacing_mm * 1e-3
+    return {
+        "particles": 100,
+        "fixed_particles": 50,
+        "time_steps": 10,
+        "wall_time_s": 1.0,
+        "peak_memory_mb": 1.0,
+        "parameters": {
+            "threads": 2,
+            "spacing": 0.002,
+            "duration": duration,
+            "damping": 0.6,
+            "lattice_angle": lattice,
+        },
+        "first_crack_shrinkage": -0.003,
+        "full_fractures": 5,
+        "measures": {
+            "n_transverse_cracks": n if kind == "bar" else None,
+            "transverse_spacing_mean_m": sp if kind == "bar" else None,
+            "transverse_angle_mean_deg": angle if kind == "bar" else None,
+            "transverse_angle_max_deg": 2 * angle if kind == "bar" else None,
+            "orientation": {"axis_fraction": 0.5},
+            "n_segments": n,
+            "n_junctions": 0,
+            "n_clods": n + 1,
+            "crack_intensity_factor": cif,
+            "total_crack_length_m": 0.03 * n if length is None else length,
+            "total_area_m2": area,
+            "crack_depth_mean_m": h * 1e-3,
+        },
+    }
+
+
+def rows(spec):
+    return {
+        c: validate.row(c, k, {"thickness": h}, fake_summary(k, h, n, **kw))
+        for c, (k, h, n, kw) in spec.items()
+    }
+
+
+def test_bar_thickness_trend_passes_when_counts_fall_and_spacing_grows():
+    r = rows({"b8": ("bar", 8, 11, {}), "b12": ("bar", 12, 9, {}), "b16": ("bar", 16, 8, {})})
+    assert validate.check("bar-thickness", r, ["b16", "b8", "b12"])["passed"]
+    # a count that grows from 12 to 16 mm fails it
+    r = rows({"b8": ("bar", 8, 11, {}), "b12": ("bar", 12, 8, {}), "b16": ("bar", 16, 9, {})})
+    v = validate.check("bar-thickness", r, ["b8", "b12", "b16"])
+    assert not v["passed"] and "[11, 8, 9]" in v["what"]
+
+
+def test_disc_trend_needs_falling_density_and_cracks_at_every_thickness():
+    spec = {
+        "d4": ("disc", 4, 20, {"cif": 0.3}),
+        "d8": ("disc", 8, 14, {"cif": 0.2}),
+        "d16": ("disc", 16, 9, {"cif": 0.1}),
+    }
+    assert validate.check("disc-thickness", rows(spec), ["d4", "d8", "d16"])["passed"]
+    spec["d16"] = ("disc", 16, 0, {"cif": 0.0, "length": 0.0})  # the thick disc's top left uncracked
+    assert not validate.check("disc-thickness", rows(spec), ["d4", "d8", "d16"])["passed"]
+
+
+@pytest.mark.parametrize("n2, passed", [(11, True), (10, True), (12, True), (9, False), (13, False)])
+def test_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
+    # 11 -> n2 cracks at the same spacing: |11 - n2| / n2 <= 10 %
+    r = rows(
+        {
+            "a": ("bar", 8, 11, {"spacing_mm": 20.0}),
+            "b": ("bar", 8, n2, {"spacing_mm": 20.0, "duration": 0.6}),
+        }
+    )
+    assert validate.check("rate", r, ["a", "b"])["passed"] is passed
+
+
+def test_lattice_trend_checks_the_crack_angles():
+    r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 4.9, "lattice": 45})})
+    assert validate.check("lattice", r, ["a", "b"])["passed"]
+    r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 11.0, "lattice": 45})})
+    v = validate.check("lattice", r, ["a", "b"])
+    assert not v["passed"] and "11.0" in v["what"]
+
+
+def test_exit_codes_from_existing_summaries(tmp_path):
+    out = tmp_path / "v"
+    for case, (h, n) in {"bar-h9": (9, 8), "bar-h12": (12, 7), "bar-h15": (15, 6)}.items():
+        (out / case).mkdir(parents=True)
+        (out / case / "summary.json").write_text(json.dumps(fake_summary("bar", h, n)))
+    assert validate.main(["--quick", "--out", str(out), "--yade", "false"]) == 0
+    res = json.loads((out / "results.json").read_text())
+    assert res["trends"][0]["passed"] and res["commit"]
+    assert "passed" in (out / "validation.md").read_text()
+    (out / "bar-h15" / "summary.json").write_text(json.dumps(fake_summary("bar", 15, 9)))
+    assert validate.main(["--quick", "--out", str(out), "--yade", "false"]) == 1
+    (out / "bar-h15" / "summary.json").unlink()
+    assert validate.main(["--quick", "--out", str(out), "--yade", "false"]) == 2  # 'false' cannot run it
+
+
+def test_energy_per_crack_area_counts_transverse_cracks_and_the_parted_base():
+    # two cracks 8 mm deep across a 30 mm bar (480 mm^2) and a quarter of the
+    # 250 x 30 mm footprint parted (1875 mm^2): 2355 mm^2; G_I = 0.02 N/m
+    s = fake_summary("bar", 8, 2)
+    s["sample"] = {"dims_m": {"length": 0.25, "width": 0.03, "thickness": 0.008}}
+    s["parameters"]["material"] = {"G_I": 0.02}
+    s["measures"]["transverse_cracks"] = [{"depth_mean": 0.008}, {"depth_mean": 0.008}]
+    s["sph"] = {"dissipated_energy_J": 0.02 * 2355e-6 * 1.5, "bottom_layer": {"parted_fraction": 0.25}}
+    e = validate.energy_per_crack_area(s)
+    assert e["crack_area_mm2"] == pytest.approx(2355.0)
+    assert e["energy_per_area_over_GI"] == pytest.approx(1.5)
+    del s["sph"]["bottom_layer"]
+    assert validate.energy_per_crack_area(s)["energy_per_area_over_GI"] is None
