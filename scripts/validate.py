@@ -20,8 +20,10 @@ The trends (the name, what is asserted, and its tolerance):
 - ``rate``: doubling the shrinkage ramp of the default bar moves its crack count and mean
   spacing by at most 10 %;
 - ``lattice``: the bar's lattice turned by 45 degrees changes the crack count and mean
-  spacing by at most 15 %, and the cracks cross the bar within 5 degrees of transverse
-  (mean over the cracks) at both angles.
+  spacing by at most 15 %; the lattice adds no tilt: the mean absolute angle of the
+  cracks from transverse differs by at most 5 degrees between the two lattices, and their
+  mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
+  meander, by some 10 degrees either way, whatever the lattice).
 
 The damping study (0.3 / 0.6 / 0.8 at the default ramp) is tabulated, not asserted.
 Outputs in --out (default out/validate, or out/validate-quick): one folder per case,
@@ -66,6 +68,9 @@ def cases(quick: bool) -> dict:
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
+    # the base zone and the energy per crack area at two spacings, on a shorter bar
+    c["bar-h8-L100"] = ("bar", {"thickness": 8, "length": 100})
+    c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
     return c
 
 
@@ -81,6 +86,28 @@ def trends(quick: bool) -> dict:
     }
 
 
+def base_zone(fields: dict, spacing: float, footprint_area: float, g_i: float) -> dict:
+    """The broken zone at the base, from a run's fields.npz: the layers of real particles
+    above the base, from the bottom up, of which at least half fractured fully; its
+    thickness [mm] and the energy its particles dissipated over G_I x the footprint
+    (about 1 for one interface crack that dissipates G_I, whatever the spacing)."""
+    import numpy as np
+
+    z = np.asarray(fields["refPos"])[:, 2]
+    layer = np.round((z - z.min()) / spacing).astype(int)
+    broken = np.asarray(fields["fullFractures"]) > 0
+    n = 0
+    while np.any(layer == n) and broken[layer == n].mean() >= 0.5:
+        n += 1
+    zone = layer < n
+    out = {"base_zone_mm": 1e3 * n * spacing, "base_zone_energy_over_GI": None}
+    if "dissipated" in fields and footprint_area > 0:
+        out["base_zone_energy_over_GI"] = float(
+            np.sum(np.asarray(fields["dissipated"])[zone]) / (g_i * footprint_area)
+        )
+    return out
+
+
 def row(case, kind, opts, summ) -> dict:
     """The study's row of a case, with the crack angles and the lattice-axis fraction."""
     r = study.row(case, kind, float(opts["thickness"]), summ["parameters"]["spacing"] * 1e3, summ)
@@ -91,10 +118,34 @@ def row(case, kind, opts, summ) -> dict:
     r["lattice_angle_deg"] = summ["parameters"].get("lattice_angle", 0.0)
     r["angle_mean_deg"] = m.get("transverse_angle_mean_deg")
     r["angle_max_deg"] = m.get("transverse_angle_max_deg")
+    r["angle_signed_deg"] = m.get("transverse_angle_signed_mean_deg")
     r["axis_fraction"] = (m.get("orientation") or {}).get("axis_fraction")
     r["length_per_area_per_m"] = m["total_crack_length_m"] / m["total_area_m2"] if m["total_area_m2"] else 0.0
     r["plugin"] = summ.get("sph", {}).get("plugin")
     r.update(energy_per_crack_area(summ))
+    return r
+
+
+def row_with_fields(case, kind, opts, folder: Path) -> dict:
+    """:func:`row` of a finished case, with the base zone from its fields.npz."""
+    import numpy as np
+
+    from hmsph import runs
+
+    # the measures again from the run's fields, with this checkout's analysis (the same
+    # as the run's own unless the analysis changed since)
+    summ = runs.reanalyse(folder, write=False) if (folder / "fields.npz").is_file() else None
+    summ = summ or run_summary.load(folder / "summary.json")
+    r = row(case, kind, opts, summ)
+    r.update({"base_zone_mm": None, "base_zone_energy_over_GI": None})
+    if (folder / "fields.npz").is_file() and kind == "bar":
+        d = summ["sample"]["dims_m"]
+        g = summ["parameters"]["material"]["G_I"]
+        r.update(
+            base_zone(
+                dict(np.load(folder / "fields.npz")), summ["sample"]["spacing_m"], d["length"] * d["width"], g
+            )
+        )
     return r
 
 
@@ -167,12 +218,18 @@ def check(name: str, rows: dict, needed: list) -> dict:
         dn, okn = _within(b["transverse_cracks"], a["transverse_cracks"], LATTICE_TOLERANCE)
         ds, oks = _within(b["transverse_spacing_mm"], a["transverse_spacing_mm"], LATTICE_TOLERANCE)
         angles = [x["angle_mean_deg"] for x in (a, b)]
-        oka = None not in angles and max(angles) <= ANGLE_TOLERANCE_DEG
+        signed = [x["angle_signed_deg"] for x in (a, b)]
+        oka = (
+            None not in angles + signed
+            and abs(angles[1] - angles[0]) <= ANGLE_TOLERANCE_DEG
+            and max(abs(v) for v in signed) <= ANGLE_TOLERANCE_DEG
+        )
         ok = okn and oks and oka
         what = (
             f"lattice 0 -> 45 deg: count {a['transverse_cracks']} -> {b['transverse_cracks']} ({_pct(dn)}), "
-            f"spacing ({_pct(ds)}), tolerance {LATTICE_TOLERANCE:.0%}; mean crack angle {_fmt(angles)} deg "
-            f"(<= {ANGLE_TOLERANCE_DEG:g})"
+            f"spacing ({_pct(ds)}), tolerance {LATTICE_TOLERANCE:.0%}; mean |crack angle| {_fmt(angles)} deg "
+            f"(differing by <= {ANGLE_TOLERANCE_DEG:g}), mean signed angle {_fmt(signed)} deg "
+            f"(within {ANGLE_TOLERANCE_DEG:g} of 0)"
         )
     else:
         raise ValueError(f"unknown trend {name!r}")
@@ -220,8 +277,9 @@ def markdown(rows: list, verdicts: list, head: str) -> str:
     lines = [f"Cases and trends of `scripts/validate.py`, commit {head}.", "", study.table(rows), ""]
     lines += [
         "| case | ramp [s] | damping | lattice [deg] | mean / max crack angle [deg] | lattice-axis fraction "
-        "| bottom layer parted | dissipated / (G_I x crack area) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| bottom layer parted | dissipated / (G_I x crack area) | broken zone at the base [mm] "
+        "| its energy / (G_I x footprint) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         ang = "-" if r["angle_mean_deg"] is None else f"{r['angle_mean_deg']:.1f} / {r['angle_max_deg']:.1f}"
@@ -230,8 +288,12 @@ def markdown(rows: list, verdicts: list, head: str) -> str:
         parted, ratio = r.get("bottom_parted_fraction"), r.get("energy_per_area_over_GI")
         parted = "-" if parted is None else f"{100 * parted:.0f} %"
         ratio = "-" if ratio is None else f"{ratio:.2f}"
+        zone, ez = r.get("base_zone_mm"), r.get("base_zone_energy_over_GI")
+        zone = "-" if zone is None else f"{zone:g}"
+        ez = "-" if ez is None else f"{ez:.2f}"
         lines.append(
-            f"| {r['case']} | {ramp:g} | {r['damping']:g} | {lattice:g} | {ang} | {ax} | {parted} | {ratio} |"
+            f"| {r['case']} | {ramp:g} | {r['damping']:g} | {lattice:g} | {ang} | {ax} | {parted} | {ratio} "
+            f"| {zone} | {ez} |"
         )
     lines += ["", "| trend | verdict | measured |", "|---|---|---|"]
     for v in verdicts:
@@ -280,7 +342,7 @@ def main(argv=None) -> int:
                 continue
             say(f"== {case} done in {ran.wall_s:.0f} s")
         if (folder / "summary.json").is_file():
-            rows[case] = row(case, kind, opts, run_summary.load(folder / "summary.json"))
+            rows[case] = row_with_fields(case, kind, opts, folder)
     if a.dry_run:
         return 0
     verdicts = []

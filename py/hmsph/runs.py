@@ -85,8 +85,8 @@ _COMMON = {
     "threads": None,  # OpenMP threads; None: YADE's -j if given, else 2
     "vtk_every": None,  # iterations between VTK frames; None: about vtk_frames
     "vtk_frames": 20,  # frames of the VTK series when vtk_every is None
-    "strength_scatter": 0.0,  # coefficient of variation of the particles' strengths (Weibull)
-    "correlation_length": 0.0,  # m, correlation length of that scatter (0: per particle)
+    "strength_scatter": 0.1,  # coefficient of variation of the particles' strengths (Weibull)
+    "correlation_length": 0.004,  # m, correlation length of that scatter (0: per particle)
     "seed": 1,  # seed of the strength field
     "lattice_angle": 0.0,  # degrees, the particle lattice turned about the vertical
     "shrinkage_form": "eigenstrain",  # SphShrinkageEngine.form: 'eigenstrain' or 'stress'

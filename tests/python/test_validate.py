@@ -35,6 +35,7 @@ def fake_summary(kind, h, n, *, spacing_mm=None, cif=0.1, length=None, duration=
             "transverse_spacing_mean_m": sp if kind == "bar" else None,
             "transverse_angle_mean_deg": angle if kind == "bar" else None,
             "transverse_angle_max_deg": 2 * angle if kind == "bar" else None,
+            "transverse_angle_signed_mean_deg": 0.5 * angle if kind == "bar" else None,
             "orientation": {"axis_fraction": 0.5},
             "n_segments": n,
             "n_junctions": 0,
@@ -87,11 +88,15 @@ def test_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
 
 
 def test_lattice_trend_checks_the_crack_angles():
-    r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 4.9, "lattice": 45})})
+    # mean |angle| 2.0 and 6.9 (5 % apart), signed means half of them
+    r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 6.9, "lattice": 45})})
     assert validate.check("lattice", r, ["a", "b"])["passed"]
-    r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 11.0, "lattice": 45})})
+    r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 7.1, "lattice": 45})})
     v = validate.check("lattice", r, ["a", "b"])
-    assert not v["passed"] and "11.0" in v["what"]
+    assert not v["passed"] and "7.1" in v["what"]
+    # a systematic tilt: signed mean 5.5 degrees at both lattices
+    r = rows({"a": ("bar", 8, 11, {"angle": 11.0}), "b": ("bar", 8, 11, {"angle": 11.0, "lattice": 45})})
+    assert not validate.check("lattice", r, ["a", "b"])["passed"]
 
 
 def test_exit_codes_from_existing_summaries(tmp_path):

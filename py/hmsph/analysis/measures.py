@@ -447,6 +447,7 @@ def _bar_measures(maps: CrackMaps, axis, min_span, rule) -> dict:
         return {
             "n_transverse_cracks": None,
             "transverse_angle_mean_deg": None,
+            "transverse_angle_signed_mean_deg": None,
             "transverse_angle_max_deg": None,
             "transverse_crack_positions_m": None,
             "transverse_spacing_mean_m": None,
@@ -463,6 +464,7 @@ def _bar_measures(maps: CrackMaps, axis, min_span, rule) -> dict:
     return {
         "n_transverse_cracks": n,
         "transverse_angle_mean_deg": float(np.mean(angles)) if n else None,
+        "transverse_angle_signed_mean_deg": float(np.mean([c["angle_deg"] for c in cracks])) if n else None,
         "transverse_angle_max_deg": float(np.max(angles)) if n else None,
         "transverse_crack_positions_m": positions,
         "transverse_spacing_mean_m": float(np.mean(np.diff(positions))) if n >= 2 else None,
