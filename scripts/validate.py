@@ -59,8 +59,8 @@ ANGLE_TOLERANCE_DEG = 5.0
 def cases(quick: bool) -> dict:
     """name -> (kind, options of the script's command line, in its units: mm, s, degrees)."""
     if quick:
-        # 3 mm: 3, 4 and 5 layers; half the bar's length, the same width
-        base = {"spacing": 3, "length": 125, "vtk-frames": 0}
+        # 3 mm: 3, 4 and 5 layers of the full bar
+        base = {"spacing": 3, "vtk-frames": 0}
         return {f"bar-h{h}": ("bar", dict(base, thickness=h)) for h in (9, 12, 15)}
     c = {f"bar-h{h}": ("bar", {"thickness": h}) for h in (8, 12, 16)}
     c.update({f"disc-h{h}": ("disc", {"thickness": h}) for h in (4, 8, 16)})
@@ -326,7 +326,8 @@ def main(argv=None) -> int:
     yade = child.yade_command(a.yade)
     head = commit()
     rows, failed = {}, []
-    for case in all_cases:
+    # the cases asked for first, in the order asked; then the others, read if they ran
+    for case in wanted + [c for c in all_cases if c not in wanted]:
         kind, opts = all_cases[case]
         folder = out / case
         cmd = command(yade, kind, opts, folder, a.threads)
@@ -345,6 +346,7 @@ def main(argv=None) -> int:
             rows[case] = row_with_fields(case, kind, opts, folder)
     if a.dry_run:
         return 0
+    rows = {c: rows[c] for c in all_cases if c in rows}  # the table in the cases' order
     verdicts = []
     for name, needed in trends(a.quick).items():
         if all(c in rows for c in needed):

@@ -111,9 +111,11 @@ public:
         v(&FracturingSphMat::crackPenalty, "crackPenalty",
           "Penalty kappa of the crack's elastic stiffness kappa E/H [-].");
         v(&FracturingSphMat::effectiveSizeRatio, "effectiveSizeRatio",
-          "Effective size H = V/S of a particle, as a multiple of its smoothing length h [-]. An SPH crack localises in a band "
-          "of about one kernel support (2h, some three particles), so H = 2h makes the energy per crack area G_I "
-          "(doc/validation.md); use smoothingRatio x effectiveSizeRatio = 1 for H = dx.");
+          "Effective size H of a particle in its crack law, as a multiple of its smoothing length h [-]. The paper's "
+          "H = V/S is dx for a lattice particle; here H is the width of a crack band: an SPH crack localises in a band "
+          "about one kernel support wide (2h, some three particles), each of which cracks, and with H = 2h a crack "
+          "dissipates about G_I per unit area (the notched bar of doc/validation.md; doc/physics.md, section 2.2). "
+          "smoothingRatio x effectiveSizeRatio = 1 gives the paper's H = dx.");
         v(&FracturingSphMat::kernel, "kernel", "SPH kernel: 'CubicSpline' or 'WendlandC2' (both of support 2h).");
         v(&FracturingSphMat::smoothingRatio, "smoothingRatio",
           "Smoothing length over particle spacing h/dx [-], in [1, 2] (1.2-1.3 usual; a particle has about "

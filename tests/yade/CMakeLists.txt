@@ -11,5 +11,19 @@ set(HMSPH_YADE_TEST_ENV
   "OMP_NUM_THREADS=2")
 add_test(NAME yade-pytest
   COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+          --ignore=${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(yade-pytest PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 1800)
+# The undamped cantilever over ten periods (about 100k steps) and at 8 particles across:
+# the longest tests, in a ctest entry of their own.
+add_test(NAME yade-cantilever
+  COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(yade-cantilever PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 3000)
+# The validation runner's quick variant: coarse bars of 9, 12 and 15 mm, the thickness
+# trend asserted (scripts/validate.py --quick).
+add_test(NAME validate-quick
+  COMMAND ${PROJECT_BINARY_DIR}/yade-hmsph -n -x ${PROJECT_SOURCE_DIR}/scripts/validate.py --quick
+          --out ${PROJECT_BINARY_DIR}/validate-quick --redo
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(validate-quick PROPERTIES TIMEOUT 1800)

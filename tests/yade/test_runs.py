@@ -135,6 +135,25 @@ def test_tiny_bar_end_to_end(tmp_path):
     assert summ["sph"]["cracked_particles_any_damage"] > 0
 
 
+def test_the_same_seed_gives_the_same_run_and_another_seed_another(tmp_path):
+    """The strength field (the runs' default: Weibull, CoV 0.1, 4 mm) drawn from the seed:
+    two runs with seed 1 end bit for bit alike, one with seed 2 does not; the field has
+    the asked mean and scatter within the sampling error of 144 particles."""
+    ends = {}
+    for name, seed in (("a", 1), ("b", 1), ("c", 2)):
+        out = tmp_path / name
+        runs.run("bar", dict(TINY_BAR, out=str(out), threads=1, seed=seed, vtk_frames=0), progress=None)
+        ends[name] = np.load(out / "fields.npz")
+    for key in ("pos", "stress", "maxDamage", "strengthFactor"):
+        assert np.array_equal(ends["a"][key], ends["b"][key]), key
+    assert not np.array_equal(ends["a"]["strengthFactor"], ends["c"]["strengthFactor"])
+    assert not np.array_equal(ends["a"]["stress"], ends["c"]["stress"])
+    f = ends["a"]["strengthFactor"]
+    # 144 particles correlated over 4 mm (2 spacings): a loose test of the marginal law;
+    # tests/python/test_materials.py checks it on large fields
+    assert f.mean() == pytest.approx(1.0, abs=0.06) and f.std() == pytest.approx(0.1, abs=0.05)
+
+
 def test_tiny_disc_linear_shrinkage(tmp_path):
     out = tmp_path / "disc"
     summ = runs.run("disc", dict(TINY_DISC, out=str(out), threads=1), progress=None)
