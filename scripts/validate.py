@@ -40,7 +40,10 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+# Under `yade -x` the script runs in yade's own namespace, where __file__ is yade's;
+# sys.argv[0] is then the script.
+_SELF = Path(__file__) if Path(__file__).name == "validate.py" else Path(sys.argv[0])
+ROOT = _SELF.resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
 
 from hmsph.framework import child  # noqa: E402
