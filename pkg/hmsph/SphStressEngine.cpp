@@ -250,7 +250,8 @@ void SphStressEngine::copyKinematics(int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
-        kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density)};
+        kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density),
+                          s.maxDamage > 0};
         // A virtual particle of a rigid, rough wall moves in the sums as the image of the
         // real particle it mirrors: 2 v_wall - v_mirror, so that the velocity field is
         // v_wall on the wall itself (no slip, no penetration) instead of at the virtual
@@ -275,14 +276,14 @@ void SphStressEngine::velocityGradients(int threads) {
         const long first = rowStart_[k], last = rowStart_[k + 1];
         Matrix3r moment = Matrix3r::Zero(), sum = Matrix3r::Zero();
         Vector3r zeroth = Vector3r::Zero();
-        bool damagedNearby = si.maxDamage > 0;
+        bool damagedNearby = ki.damaged;
         for (long e = first; e < last; ++e) {
             const Neighbour& nb = neighbours_[e];
             const Kinematics& kj = kinematics_[nb.k];
             moment += hmsph::gradient_moment_term(kj.volume, kj.pos - ki.pos, nb.gradient);
             sum += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel, nb.gradient);
             zeroth += kj.volume * nb.gradient;
-            damagedNearby = damagedNearby || particles_[nb.k].state->maxDamage > 0;
+            damagedNearby = damagedNearby || kj.damaged;
         }
         const bool correct = p.material->kernelCorrection;
         si.correction = correct ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))

@@ -103,6 +103,7 @@ private:
     struct Kinematics {
         Vector3r pos, vel;
         Real volume;
+        bool damaged; // maxDamage > 0 at the start of the step
     };
     std::vector<Kinematics> kinematics_;
     void collectPairs(int threads); // at most `threads` OpenMP threads
