@@ -168,13 +168,15 @@ inline const FracturingSphState* sphState(const State& s) {
 bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
                                              const State& st2, const Vector3r& shift2, const bool& force,
                                              const shared_ptr<Interaction>& I) {
+    const FracturingSphState* f1 = sphState(st1);
+    const FracturingSphState* f2 = sphState(st2);
+    // Two virtual particles: SphStressEngine keeps their pairs itself (they do not move).
+    if (!I->isReal() && !force && f1 && f2 && f1->isBoundary && f2->isBoundary) return false;
     const auto& p1 = static_cast<const SphParticle&>(*s1);
     const auto& p2 = static_cast<const SphParticle&>(*s2);
     const Vector3r rij = st1.pos - (st2.pos + shift2);
     const Real distance = rij.norm();
     const Real support = p1.smoothingLength + p2.smoothingLength; // 2 x the pair's mean h
-    const FracturingSphState* f1 = sphState(st1);
-    const FracturingSphState* f2 = sphState(st2);
     const bool severed = (f1 && f1->isSevered(I->id2)) || (f2 && f2->isSevered(I->id1));
     if (!I->isReal() && !force && (distance >= support || severed)) return false;
     if (!I->geom) I->geom = shared_ptr<IGeom>(new SphGeom);

@@ -357,7 +357,8 @@ public:
     HMSPH_CLASS(
         Ig2_SphParticle_SphParticle_SphGeom, IGeomFunctor,
         "Creates and updates the SphGeom of two SphParticles within each other's kernel support (2h); pairs cut by a "
-        "full fracture are never created again.")
+        "full fracture are never created again. Two virtual particles (FracturingSphState.isBoundary) are never made "
+        "an interaction (unless forced): they do not move, and SphStressEngine finds and keeps their pairs itself.")
     template <class V>
     static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "SphParticle"; }

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <omp.h>
@@ -92,6 +93,7 @@ void SphStressEngine::collectPairs(int threads) {
             if (g.severed || g.distance >= g.support) continue;
             const int k1 = particleOf_[I.id1], k2 = particleOf_[I.id2];
             if (k1 < 0 || k2 < 0) continue;
+            if (particles_[k1].state->isBoundary && particles_[k2].state->isBoundary) continue; // virtualPairs_
             out.push_back({k1, k2, g.kernelGradient, &static_cast<SphPhys&>(*I.phys), &g});
         }
     }
@@ -102,15 +104,26 @@ void SphStressEngine::collectPairs(int threads) {
                                  " has a " + I.geom->getClassName() +
                                  " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
     }
-    chunkOffset_.assign(chunks + 1, 0); // pair q of chunk t is pair chunkOffset_[t] + q of the list
+    // The pairs of two virtual particles, less those cut by a fracture, as one more chunk.
+    if (virtualParticlesMoved()) findVirtualPairs();
+    chunks_.resize(chunks + 1);
+    auto& fixed = chunks_[chunks];
+    fixed.clear();
+    for (const Pair& p : virtualPairs_) {
+        if (!particles_[p.k1].state->isSevered(particles_[p.k2].body->id) &&
+            !particles_[p.k2].state->isSevered(particles_[p.k1].body->id))
+            fixed.push_back(p);
+    }
+    const int lists = chunks + 1;
+    chunkOffset_.assign(lists + 1, 0); // pair q of chunk t is pair chunkOffset_[t] + q of the list
     std::vector<long>& offset = chunkOffset_;
-    for (int t = 0; t < chunks; ++t) offset[t + 1] = offset[t] + chunks_[t].size();
-    const long nPairs = offset[chunks];
+    for (int t = 0; t < lists; ++t) offset[t + 1] = offset[t] + chunks_[t].size();
+    const long nPairs = offset[lists];
 
     // The same pairs in the same order as at the last step (most steps): the slots of
     // their entries in the sorted rows are known, the rows are filled without sorting.
     bool same = nPairs == long(lastKeys_.size()) && long(rowStart_.size()) == n + 1;
-    for (int t = 0; same && t < chunks; ++t) {
+    for (int t = 0; same && t < lists; ++t) {
         const auto* keys = lastKeys_.data() + offset[t];
         for (size_t q = 0; same && q < chunks_[t].size(); ++q)
             same = chunks_[t][q].k1 == keys[q].first && chunks_[t][q].k2 == keys[q].second;
@@ -118,7 +131,7 @@ void SphStressEngine::collectPairs(int threads) {
     neighbours_.resize(2 * nPairs);
     if (same) {
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
-        for (int t = 0; t < chunks; ++t) {
+        for (int t = 0; t < lists; ++t) {
             const long* slot = slots_.data() + 2 * offset[t];
             for (size_t q = 0; q < chunks_[t].size(); ++q) {
                 const Pair& p = chunks_[t][q];
@@ -155,13 +168,73 @@ void SphStressEngine::collectPairs(int threads) {
                     neighbours_.begin());
     };
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
-    for (int t = 0; t < chunks; ++t) {
+    for (int t = 0; t < lists; ++t) {
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             const Pair& p = chunks_[t][q];
             const long i = offset[t] + q;
             lastKeys_[i] = {p.k1, p.k2};
             slots_[2 * i] = slotOf(p.k1, p.k2);
             slots_[2 * i + 1] = slotOf(p.k2, p.k1);
+        }
+    }
+}
+
+bool SphStressEngine::virtualParticlesMoved() const {
+    size_t v = 0;
+    for (const Particle& p : particles_) {
+        if (!p.state->isBoundary) continue;
+        if (v == virtualParticles_.size()) return true;
+        const VirtualParticle& w = virtualParticles_[v++];
+        if (w.body != p.body || w.pos != p.state->pos || w.smoothingLength != p.shape->smoothingLength) return true;
+    }
+    return v != virtualParticles_.size();
+}
+
+// All pairs of two virtual particles within the support, found through a grid of cells of
+// the largest support: (k1, k2) with the lower body id first, and the kernel gradient that
+// Law2_SphGeom_SphPhys_FracturingSph would give their interaction (the kernel of the lower
+// id's material, the mean smoothing length, r = x1 - x2).
+void SphStressEngine::findVirtualPairs() {
+    virtualParticles_.clear();
+    std::vector<int> index;
+    Real cell = 0;
+    for (long k = 0; k < long(particles_.size()); ++k) {
+        const Particle& p = particles_[k];
+        if (!p.state->isBoundary) continue;
+        virtualParticles_.push_back({p.body, p.state->pos, p.shape->smoothingLength});
+        index.push_back(k);
+        cell = std::max(cell, 2 * p.shape->smoothingLength);
+    }
+    virtualPairs_.clear();
+    if (index.empty()) return;
+    using Cell = std::array<long, 3>;
+    auto cellOf = [&](const Vector3r& x) {
+        return Cell{long(std::floor(x[0] / cell)), long(std::floor(x[1] / cell)), long(std::floor(x[2] / cell))};
+    };
+    std::vector<std::pair<Cell, int>> sorted; // (cell, k), in cell order
+    sorted.reserve(index.size());
+    for (int k : index) sorted.push_back({cellOf(particles_[k].state->pos), k});
+    std::sort(sorted.begin(), sorted.end());
+    for (int k : index) {
+        const Particle& a = particles_[k];
+        const Cell c = cellOf(a.state->pos);
+        for (long dx = -1; dx <= 1; ++dx) {
+            for (long dy = -1; dy <= 1; ++dy) {
+                for (long dz = -1; dz <= 1; ++dz) {
+                    const Cell key{c[0] + dx, c[1] + dy, c[2] + dz};
+                    auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(key, -1));
+                    for (; it != sorted.end() && it->first == key; ++it) {
+                        const Particle& b = particles_[it->second];
+                        if (b.body->id <= a.body->id) continue; // each pair once, from its lower id
+                        const Vector3r rij = a.state->pos - b.state->pos;
+                        const Real support = a.shape->smoothingLength + b.shape->smoothingLength;
+                        if (rij.norm() >= support) continue;
+                        const hmsph::Kernel kernel(a.material->kernelType(),
+                                                   0.5 * (a.shape->smoothingLength + b.shape->smoothingLength));
+                        virtualPairs_.push_back({k, it->second, Vector3r(kernel.gradient(rij)), nullptr, nullptr});
+                    }
+                }
+            }
         }
     }
 }
@@ -514,13 +587,14 @@ void SphStressEngine::updateArtificialStress(const Particle& p) const {
 // row, in neighbour order, and added to Scene::forces once, so that the result does not
 // depend on the number of threads. Pairs cut in this step carry no force.
 void SphStressEngine::pairForces(int threads) {
-    const int chunks = chunks_.size();
+    const int lists = chunks_.size(); // the chunks of the interactions, then the virtual pairs
     const Real dt = scene->dt;
-#pragma omp parallel for schedule(static, 1) num_threads(chunks)
-    for (int t = 0; t < chunks; ++t) {
+#pragma omp parallel for schedule(static, 1) num_threads(std::max(1, std::min(threads, lists - 1)))
+    for (int t = 0; t < lists; ++t) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             const Pair& p = chunks_[t][q];
+            if (!p.phys) continue; // two virtual particles: no force (the rows' forces are zero)
             const FracturingSphState& s1 = *particles_[p.k1].state;
             const FracturingSphState& s2 = *particles_[p.k2].state;
             const bool cut = s1.isSevered(particles_[p.k2].body->id) || s2.isSevered(particles_[p.k1].body->id);

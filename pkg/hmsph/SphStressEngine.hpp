@@ -107,6 +107,20 @@ private:
     };
     std::vector<Kinematics> kinematics_;
     void collectPairs(int threads); // at most `threads` OpenMP threads
+    // Pairs of two virtual particles are no YADE interactions (Ig2 does not make them):
+    // virtual particles do not move, so their pairs within the support are found here and
+    // kept while the virtual particles stay where they were (checked every step). They
+    // enter the rows (kernel correction, velocity gradient) as interactions would, with the
+    // same gradient, and carry no force (both ends fixed). phys and geom are null.
+    struct VirtualParticle {
+        const Body* body;
+        Vector3r pos;
+        Real smoothingLength;
+    };
+    std::vector<VirtualParticle> virtualParticles_; // the virtual particles the list was found for
+    std::vector<Pair> virtualPairs_;                // all their pairs, cut ones included
+    bool virtualParticlesMoved() const;
+    void findVirtualPairs();
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
 
     // Particles whose kernel support is cut use the second-order correction, R = rows_[k]

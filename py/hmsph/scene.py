@@ -61,10 +61,17 @@ def material(props=None, **overrides):
     return w.FracturingSphMat(**kw)
 
 
+# The group mask of virtual particles: bit 0 (YADE's default mask, so they meet the real
+# particles) and bit 1, the collider's avoidSelfInteractionMask in :func:`engines`, so that
+# the collider pairs no two of them: their pairs are SphStressEngine's own.
+VIRTUAL_MASK = 3
+
+
 def particle(center, spacing, mat, boundary=False):
     """One SPH particle: an SphParticle shape, the material's FracturingSphState, mass rho dx^3.
 
-    A boundary (virtual) particle is fixed (all DOFs blocked) and never cracks."""
+    A boundary (virtual) particle is fixed (all DOFs blocked), never cracks, and has the
+    group mask VIRTUAL_MASK."""
     O, w = _yade()
     dx = checks.positive("spacing", spacing, "m")
     c = [float(x) for x in center]
@@ -83,6 +90,8 @@ def particle(center, spacing, mat, boundary=False):
     b.state.effectiveSize = mat.effectiveSizeRatio * mat.smoothingRatio * dx
     b.state.blockedDOFs = "xyzXYZ" if boundary else "XYZ"
     b.state.isBoundary = bool(boundary)
+    if boundary:
+        b.groupMask = VIRTUAL_MASK
     return b
 
 
@@ -173,7 +182,12 @@ def engines(damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0
     damping = checks.in_range("damping", damping, 0, 1)
     e = [
         w.ForceResetter(),
-        w.InsertionSortCollider([w.Bo1_SphParticle_Aabb()], verletDist=float(verlet), label="collider"),
+        w.InsertionSortCollider(
+            [w.Bo1_SphParticle_Aabb()],
+            verletDist=float(verlet),
+            avoidSelfInteractionMask=VIRTUAL_MASK & ~1,
+            label="collider",
+        ),
         w.InteractionLoop(
             [w.Ig2_SphParticle_SphParticle_SphGeom()],
             [w.Ip2_FracturingSphMat_FracturingSphMat_SphPhys()],
