@@ -164,6 +164,12 @@ inline const FracturingSphState* sphState(const State& s) {
 }
 } // namespace
 
+// ---------------------------------------------------------------- SphGeom
+std::atomic<unsigned long>& SphGeom::changes() {
+    static std::atomic<unsigned long> count{0};
+    return count;
+}
+
 // ---------------------------------------------------------------- Ig2
 bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
                                              const State& st2, const Vector3r& shift2, const bool& force,

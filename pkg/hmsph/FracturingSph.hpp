@@ -4,6 +4,7 @@
 // The physics is in pkg/hmsph/physics (no YADE type there); these classes store state
 // and call it. Units: SI (m, s, kg, Pa, N/m).
 #pragma once
+#include <atomic>
 #include <hmsph/physics/physics.hpp>
 #include <hmsph/yade/Body.hpp>
 #include <hmsph/yade/Bound.hpp>
@@ -296,7 +297,14 @@ public:
     Real support = 0;                           // kernel support radius 2h of the pair [m] (Ig2)
     bool severed = false;                       // the pair was cut by a full fracture (Ig2)
 
-    SphGeom() { createIndex(); }
+    SphGeom() {
+        createIndex();
+        ++changes();
+    }
+    ~SphGeom() override { ++changes(); }
+    // How many SphGeoms this process has made and destroyed so far: while it stays the same,
+    // no SPH pair was created or erased, and SphStressEngine keeps its list of pairs.
+    static std::atomic<unsigned long>& changes();
     HMSPH_CLASS(SphGeom, IGeom,
                 "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, updated every step.")
     HMSPH_INDEXABLE(SphGeom, IGeom)

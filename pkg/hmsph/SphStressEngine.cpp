@@ -34,6 +34,7 @@ void SphStressEngine::collectParticles() {
     static const int shapeIndex = SphParticle().getClassIndex();
     static const int stateIndex = FracturingSphState().getClassIndex();
     static const int materialIndex = FracturingSphMat().getClassIndex();
+    std::swap(particles_, lastParticles_);
     particles_.clear();
     particleOf_.assign(scene->bodies->body.size(), -1);
     for (const shared_ptr<Body>& b : scene->bodies->body) {
@@ -53,6 +54,11 @@ void SphStressEngine::collectParticles() {
                               static_cast<FracturingSphState*>(b->state.get()),
                               static_cast<const FracturingSphMat*>(b->material.get())});
     }
+    particlesChanged_ = particles_.size() != lastParticles_.size();
+    for (size_t k = 0; !particlesChanged_ && k < particles_.size(); ++k) {
+        const Particle &a = particles_[k], &b = lastParticles_[k];
+        particlesChanged_ = a.body != b.body || a.shape != b.shape || a.state != b.state || a.material != b.material;
+    }
     // A virtual particle mirrors a real SPH particle or none.
     for (const Particle& p : particles_) {
         const long m = p.state->mirror;
@@ -69,6 +75,23 @@ void SphStressEngine::collectPairs(int threads) {
     static const int geomIndex = SphGeom().getClassIndex();
     const auto& intrs = scene->interactions->linIntrs;
     const long n = particles_.size();
+    // The pairs of two virtual particles, less those cut by a fracture.
+    const bool moved = virtualParticlesMoved();
+    if (moved) findVirtualPairs();
+    uncutVirtualPairs_.clear();
+    for (const Pair& p : virtualPairs_) {
+        if (!particles_[p.k1].state->isSevered(particles_[p.k2].body->id) &&
+            !particles_[p.k2].state->isSevered(particles_[p.k1].body->id))
+            uncutVirtualPairs_.push_back(p);
+    }
+    const unsigned long changes = SphGeom::changes().load();
+    if (!particlesChanged_ && !moved && !chunks_.empty() && changes == pairChanges_ &&
+        intrs.size() == interactionCount_ && uncutVirtualPairs_.size() == chunks_.back().size()) {
+        refreshPairs(threads);
+        return;
+    }
+    pairChanges_ = changes;
+    interactionCount_ = intrs.size();
     // One pass over the interactions (scattered in memory) copies what the rows need into
     // contiguous lists, one per contiguous chunk of the interaction list and thread; taken
     // in chunk order they are the pairs in the list's order, whatever the number of threads.
@@ -104,16 +127,9 @@ void SphStressEngine::collectPairs(int threads) {
                                  " has a " + I.geom->getClassName() +
                                  " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
     }
-    // The pairs of two virtual particles, less those cut by a fracture, as one more chunk.
-    if (virtualParticlesMoved()) findVirtualPairs();
+    // The pairs of two virtual particles as one more chunk.
     chunks_.resize(chunks + 1);
-    auto& fixed = chunks_[chunks];
-    fixed.clear();
-    for (const Pair& p : virtualPairs_) {
-        if (!particles_[p.k1].state->isSevered(particles_[p.k2].body->id) &&
-            !particles_[p.k2].state->isSevered(particles_[p.k1].body->id))
-            fixed.push_back(p);
-    }
+    chunks_[chunks] = uncutVirtualPairs_;
     const int lists = chunks + 1;
     chunkOffset_.assign(lists + 1, 0); // pair q of chunk t is pair chunkOffset_[t] + q of the list
     std::vector<long>& offset = chunkOffset_;
@@ -135,8 +151,8 @@ void SphStressEngine::collectPairs(int threads) {
             const long* slot = slots_.data() + 2 * offset[t];
             for (size_t q = 0; q < chunks_[t].size(); ++q) {
                 const Pair& p = chunks_[t][q];
-                neighbours_[slot[2 * q]] = {p.k2, p.gradient, Vector3r::Zero()};
-                neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient, Vector3r::Zero()};
+                neighbours_[slot[2 * q]] = {p.k2, p.gradient};
+                neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient};
             }
         }
         return;
@@ -152,8 +168,8 @@ void SphStressEngine::collectPairs(int threads) {
     std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
     for (const auto& c : chunks_) {
         for (const Pair& q : c) {
-            neighbours_[fill[q.k1]++] = {q.k2, q.gradient, Vector3r::Zero()};
-            neighbours_[fill[q.k2]++] = {q.k1, -q.gradient, Vector3r::Zero()};
+            neighbours_[fill[q.k1]++] = {q.k2, q.gradient};
+            neighbours_[fill[q.k2]++] = {q.k1, -q.gradient};
         }
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
@@ -164,8 +180,7 @@ void SphStressEngine::collectPairs(int threads) {
     slots_.resize(2 * nPairs);
     auto slotOf = [&](int row, int k) {
         const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowStart_[row + 1];
-        return long(std::lower_bound(first, last, Neighbour{k, Vector3r::Zero(), Vector3r::Zero()}) -
-                    neighbours_.begin());
+        return long(std::lower_bound(first, last, Neighbour{k, Vector3r::Zero()}) - neighbours_.begin());
     };
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
     for (int t = 0; t < lists; ++t) {
@@ -175,6 +190,22 @@ void SphStressEngine::collectPairs(int threads) {
             lastKeys_[i] = {p.k1, p.k2};
             slots_[2 * i] = slotOf(p.k1, p.k2);
             slots_[2 * i + 1] = slotOf(p.k2, p.k1);
+        }
+    }
+}
+
+// The same pairs as at the last step: their kernel gradients (Law2 of this step) into the
+// rows, through the slots of their entries.
+void SphStressEngine::refreshPairs(int threads) {
+    const int lists = chunks_.size();
+#pragma omp parallel for schedule(static, 1) num_threads(std::max(1, std::min(threads, lists - 1)))
+    for (int t = 0; t < lists; ++t) {
+        const long* slot = slots_.data() + 2 * chunkOffset_[t];
+        for (size_t q = 0; q < chunks_[t].size(); ++q) {
+            Pair& p = chunks_[t][q];
+            if (p.geom) p.gradient = p.geom->kernelGradient;
+            neighbours_[slot[2 * q]] = {p.k2, p.gradient};
+            neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient};
         }
     }
 }
@@ -589,12 +620,16 @@ void SphStressEngine::updateArtificialStress(const Particle& p) const {
 void SphStressEngine::pairForces(int threads) {
     const int lists = chunks_.size(); // the chunks of the interactions, then the virtual pairs
     const Real dt = scene->dt;
+    rowForces_.resize(neighbours_.size());
 #pragma omp parallel for schedule(static, 1) num_threads(std::max(1, std::min(threads, lists - 1)))
     for (int t = 0; t < lists; ++t) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             const Pair& p = chunks_[t][q];
-            if (!p.phys) continue; // two virtual particles: no force (the rows' forces are zero)
+            if (!p.phys) { // two virtual particles: no force
+                rowForces_[slot[2 * q]] = rowForces_[slot[2 * q + 1]] = Vector3r::Zero();
+                continue;
+            }
             const FracturingSphState& s1 = *particles_[p.k1].state;
             const FracturingSphState& s2 = *particles_[p.k2].state;
             const bool cut = s1.isSevered(particles_[p.k2].body->id) || s2.isSevered(particles_[p.k1].body->id);
@@ -606,15 +641,15 @@ void SphStressEngine::pairForces(int threads) {
                     gradientWeight(p.k1, p.gradient, d), gradientWeight(p.k2, -p.gradient, -d), dt);
             }
             p.phys->force = f;
-            neighbours_[slot[2 * q]].force = f;
-            neighbours_[slot[2 * q + 1]].force = -f;
+            rowForces_[slot[2 * q]] = f;
+            rowForces_[slot[2 * q + 1]] = -f;
         }
     }
     const long n = particles_.size();
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();
-        for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += neighbours_[e].force;
+        for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += rowForces_[e];
         scene->forces.addForce(particles_[k].body->id, force);
     }
 }

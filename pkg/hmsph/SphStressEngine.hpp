@@ -73,13 +73,14 @@ private:
         FracturingSphState* state;
         const FracturingSphMat* material;
     };
-    std::vector<Particle> particles_; // the SPH particles of this step (collected anew every step)
+    std::vector<Particle> particles_;     // the SPH particles of this step (collected anew every step)
+    std::vector<Particle> lastParticles_; // those of the last step
+    bool particlesChanged_ = true;        // particles_ differs from lastParticles_
     // This step's pairs within the kernel support, as compressed rows: the neighbours
     // of particle k are neighbours_[rowStart_[k] .. rowStart_[k+1]).
     struct Neighbour {
         int k;             // index of the neighbour in particles_
         Vector3r gradient; // grad_i W_ij, as seen from the row's particle
-        Vector3r force;    // force on the row's particle from the neighbour (this step's, signed)
         bool operator<(const Neighbour& o) const { return k < o.k; }
     };
     struct Pair {
@@ -91,6 +92,7 @@ private:
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
     std::vector<long> rowStart_;
     std::vector<Neighbour> neighbours_;
+    std::vector<Vector3r> rowForces_;       // force on the row's particle from the neighbour (this step's, signed)
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
     std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
@@ -117,6 +119,13 @@ private:
         Vector3r pos;
         Real smoothingLength;
     };
+    // The pair list of the last step is kept (only the kernel gradients are read again)
+    // while the particles, the number of interactions, SphGeom::changes() and the virtual
+    // pairs that are not cut stay the same.
+    unsigned long pairChanges_ = 0; // SphGeom::changes() when the list was collected
+    size_t interactionCount_ = 0;   // the interactions then
+    std::vector<Pair> uncutVirtualPairs_;
+    void refreshPairs(int threads);
     std::vector<VirtualParticle> virtualParticles_; // the virtual particles the list was found for
     std::vector<Pair> virtualPairs_;                // all their pairs, cut ones included
     bool virtualParticlesMoved() const;
