@@ -13,17 +13,28 @@ add_test(NAME yade-pytest
   COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
           --ignore=${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-set_tests_properties(yade-pytest PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 1800)
+set_tests_properties(yade-pytest PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 1800 COST 2000)
 # The undamped cantilever over ten periods (about 100k steps) and at 8 particles across:
-# the longest tests, in a ctest entry of their own.
-add_test(NAME yade-cantilever
-  COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py
-  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-set_tests_properties(yade-cantilever PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 3000)
+# the longest tests, one ctest entry each on one thread, so that `ctest -j2` runs them
+# side by side (COST: ctest starts them first).
+foreach(case energy period)
+  if(case STREQUAL "energy")
+    set(select "ten_periods")
+  else()
+    set(select "eight_particles")
+  endif()
+  add_test(NAME yade-cantilever-${case}
+    COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py -k ${select}
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set(one_thread ${HMSPH_YADE_TEST_ENV})
+  list(TRANSFORM one_thread REPLACE "^OMP_NUM_THREADS=.*" "OMP_NUM_THREADS=1")
+  set_tests_properties(yade-cantilever-${case} PROPERTIES ENVIRONMENT "${one_thread}" TIMEOUT 3600 COST 10000)
+endforeach()
 # The validation runner's quick variant: coarse bars of 9, 12 and 15 mm, the thickness
 # trend asserted (scripts/validate.py --quick).
 add_test(NAME validate-quick
   COMMAND ${PROJECT_BINARY_DIR}/yade-hmsph -n -x ${PROJECT_SOURCE_DIR}/scripts/validate.py --quick
           --out ${PROJECT_BINARY_DIR}/validate-quick --redo
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-set_tests_properties(validate-quick PROPERTIES TIMEOUT 1800)
+set_tests_properties(validate-quick PROPERTIES TIMEOUT 1800 COST 1000)
