@@ -416,8 +416,42 @@ public:
     // (that of the states, or of a virtual particle's image, see FracturingSphState.mirror).
     // The hourglass spring's stretch (SphPhys.hourglass) advances by dt with the pair's
     // non-affine stretch rate, from the states' velocity gradients (of this step).
-    static Vector3r pairForce(const SphGeom& g, SphPhys& ph, const FracturingSphState& s1, const FracturingSphState& s2,
-                              const Vector3r& v12, const Vector3r& g12, const Vector3r& g21, Real dt);
+    // A side is a FracturingSphState or anything with the same members read here (rho,
+    // mass, stress, artificialStress, velGrad, maxDamage, isBoundary): SphStressEngine
+    // passes a contiguous copy of them.
+    template <class Side>
+    static Vector3r pairForce(const SphGeom& g, SphPhys& ph, const Side& s1, const Side& s2, const Vector3r& v12,
+                              const Vector3r& g12, const Vector3r& g21, Real dt);
 };
+
+template <class Side>
+Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const SphGeom& g, SphPhys& ph, const Side& s1, const Side& s2,
+                                                       const Vector3r& v12, const Vector3r& g12, const Vector3r& g21,
+                                                       Real dt) {
+    if (!(s1.rho > 0) || !(s2.rho > 0)) return Vector3r::Zero(); // SphStressEngine reports such bodies
+    if (s1.isBoundary && s2.isBoundary) return Vector3r::Zero(); // both fixed: the force would act on nothing
+    const Real fn = ph.exponent > 0 && ph.kernelAtSpacing > 0
+                        ? hmsph::artificial_stress_factor(g.kernelValue, ph.kernelAtSpacing, ph.exponent)
+                        : 0.0;
+    const Real viscosity = hmsph::monaghan_viscosity(g.rij, v12, ph.smoothingLength, ph.soundSpeed, ph.soundSpeed,
+                                                     s1.rho, s2.rho, ph.alpha, ph.beta);
+    // The stress part in the corrected form, consistent with the corrected velocity gradients
+    // of SphStressEngine (the weights of this step).
+    const Vector3r f =
+        hmsph::corrected_pair_force(s1.mass, s2.mass, s1.mass / s1.rho, s2.mass / s2.rho, s1.stress, s2.stress, g12,
+                                    g21, s1.artificialStress, s2.artificialStress, fn, viscosity, g.kernelGradient);
+    const bool intact = !s1.isBoundary && !s2.isBoundary && s1.maxDamage == 0 && s2.maxDamage == 0;
+    if (!(ph.hourglassStiffness > 0) || !intact || !(g.distance > 0)) {
+        ph.hourglass = 0;
+        return f;
+    }
+    // x_2 - x_1 = -rij; the pair's stretch rate less what the mean velocity gradient explains
+    const Vector3r n = -g.rij / g.distance;
+    const Vector3r nonAffine = -v12 - 0.5 * (s1.velGrad + s2.velGrad) * (-g.rij);
+    ph.hourglass += nonAffine.dot(n) * dt;
+    const Real k =
+        ph.hourglassStiffness * (s1.mass / s1.rho) * (s2.mass / s2.rho) * g.kernelValue / (g.distance * g.distance);
+    return f + k * ph.hourglass * n; // a stretched pair pulls particle 1 towards 2
+}
 
 } // namespace yade

@@ -427,8 +427,7 @@ void SphStressEngine::velocityGradients(int threads) {
 // velocity gradient, g = grad_k W_kj: second order where k's support is cut, Bonet-Lok
 // (or none) elsewhere.
 Vector3r SphStressEngine::gradientWeight(long k, const Vector3r& g, const Vector3r& d) const {
-    return quadratic_[k] ? Vector3r(hmsph::quadratic_gradient(rows_[k], g, d))
-                         : Vector3r(particles_[k].state->correction * g);
+    return quadratic_[k] ? Vector3r(hmsph::quadratic_gradient(rows_[k], g, d)) : Vector3r(sides_[k].correction * g);
 }
 
 namespace {
@@ -621,6 +620,14 @@ void SphStressEngine::pairForces(int threads) {
     const int lists = chunks_.size(); // the chunks of the interactions, then the virtual pairs
     const Real dt = scene->dt;
     rowForces_.resize(neighbours_.size());
+    const long n = particles_.size();
+    sides_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long k = 0; k < n; ++k) {
+        const FracturingSphState& s = *particles_[k].state;
+        sides_[k] = {s.stress, s.artificialStress, s.velGrad,    s.correction,      s.mass,
+                     s.rho,    s.maxDamage,        s.isBoundary, !s.severed.empty()};
+    }
 #pragma omp parallel for schedule(static, 1) num_threads(std::max(1, std::min(threads, lists - 1)))
     for (int t = 0; t < lists; ++t) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
@@ -630,9 +637,10 @@ void SphStressEngine::pairForces(int threads) {
                 rowForces_[slot[2 * q]] = rowForces_[slot[2 * q + 1]] = Vector3r::Zero();
                 continue;
             }
-            const FracturingSphState& s1 = *particles_[p.k1].state;
-            const FracturingSphState& s2 = *particles_[p.k2].state;
-            const bool cut = s1.isSevered(particles_[p.k2].body->id) || s2.isSevered(particles_[p.k1].body->id);
+            const ForceSide& s1 = sides_[p.k1];
+            const ForceSide& s2 = sides_[p.k2];
+            const bool cut = (s1.anySevered && particles_[p.k1].state->isSevered(particles_[p.k2].body->id)) ||
+                             (s2.anySevered && particles_[p.k2].state->isSevered(particles_[p.k1].body->id));
             Vector3r f = Vector3r::Zero();
             if (!cut) {
                 const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
@@ -645,7 +653,6 @@ void SphStressEngine::pairForces(int threads) {
             rowForces_[slot[2 * q + 1]] = -f;
         }
     }
-    const long n = particles_.size();
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();

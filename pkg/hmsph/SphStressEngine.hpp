@@ -108,6 +108,15 @@ private:
         bool damaged; // maxDamage > 0 at the start of the step
     };
     std::vector<Kinematics> kinematics_;
+    // What the pair forces read of each particle, copied once after the stress update into
+    // one contiguous array (the pairForce members of a FracturingSphState, and B).
+    struct ForceSide {
+        Matrix3r stress, artificialStress, velGrad, correction;
+        Real mass, rho, maxDamage;
+        bool isBoundary;
+        bool anySevered; // its list of cut pairs is not empty
+    };
+    std::vector<ForceSide> sides_;
     void collectPairs(int threads); // at most `threads` OpenMP threads
     // Pairs of two virtual particles are no YADE interactions (Ig2 does not make them):
     // virtual particles do not move, so their pairs within the support are found here and

@@ -67,6 +67,73 @@ def test_virtual_base_particles_stay_put_and_never_crack():
     assert all(s.stress.maxAbsCoeff() == 0 for s in base if s.mirror < 0)
 
 
+def _cubic_spline_gradient(r, h):
+    """grad_i W_ij of the cubic spline for r = x_i - x_j (Monaghan & Lattanzio), written out
+    here independently of the plugin."""
+    d = np.linalg.norm(r)
+    q = d / h
+    sigma = 1 / (math.pi * h**3)
+    if q >= 2 or d == 0:
+        return np.zeros(3)
+    dw_dq = sigma * (-3 * q + 2.25 * q * q) if q < 1 else -0.75 * sigma * (2 - q) ** 2
+    return dw_dq / h * r / d
+
+
+def test_pairs_of_two_virtual_particles_are_the_engines_own_and_count_in_the_sums():
+    mat = hs.material()
+    dx = 0.002
+    ids = block(7, 7, 6, dx, mat, boundary=lambda i, j, k: k < 3)
+    O.engines = hs.engines(damping=0.5)
+    O.step()
+    # no YADE interaction, not even a candidate pair, joins two virtual particles
+    virtual = {b.id for b in O.bodies if b.state.isBoundary}
+    assert len(virtual) == 7 * 7 * 3
+    assert len(O.interactions) > 0
+    assert not any(i.id1 in virtual and i.id2 in virtual for i in O.interactions)
+    # yet the kernel correction of a virtual particle sums over all its neighbours: B is
+    # the inverse of M = sum_j V_j grad_i W_ij (x) (x_j - x_i) over every particle within 2h
+    me = O.bodies[ids[(3, 3, 1)]].state
+    h = mat.smoothingRatio * dx
+
+    def moment(include_virtual):
+        m = np.zeros((3, 3))
+        for b in O.bodies:
+            if b.state is me or (b.id in virtual and not include_virtual):
+                continue
+            r = np.array(me.pos) - np.array(b.state.pos)
+            v = b.state.mass / b.state.rho
+            m += v * np.outer(_cubic_spline_gradient(r, h), -r)
+        return m
+
+    m_all, m_real_only = moment(True), moment(False)
+    b_all = np.linalg.inv(m_all)
+    assert np.max(np.abs(np.array(me.correction) - b_all)) < 1e-9 * np.max(np.abs(b_all))
+    # (without its virtual neighbours the moment would be another: the test can tell)
+    assert np.max(np.abs(m_all - m_real_only)) > 0.5 * np.max(np.abs(m_all))
+
+
+def test_the_engine_sees_pairs_cut_and_made_again_between_steps():
+    # the engine keeps its pair list while no pair is made or erased: a pair cut (and so
+    # erased) or made again between two steps must change the sums at the next step
+    mat = hs.material()
+    ids = block(5, 5, 5, 0.002, mat)
+    O.engines = hs.engines(damping=0.5)
+    O.run(3, True)
+    a, b = ids[(2, 2, 2)], ids[(3, 2, 2)]
+    before = np.array(O.bodies[a].state.correction)
+    O.step()
+    assert np.array_equal(np.array(O.bodies[a].state.correction), before)  # nothing moves
+    O.bodies[a].state.severed = [b]
+    O.step()
+    cut = np.array(O.bodies[a].state.correction)
+    assert not O.interactions[a, b].isReal
+    assert np.max(np.abs(cut - before)) > 0.01 * np.max(np.abs(before))
+    O.bodies[a].state.severed = []
+    O.step()
+    assert O.interactions[a, b].isReal
+    assert np.array_equal(np.array(O.bodies[a].state.correction), before)
+
+
 def test_time_stepper_sets_the_cfl_step():
     mat = hs.material(young=1e6, poisson=0.25, density=1000)
     block(3, 3, 3, 0.002, mat)
