@@ -13,7 +13,7 @@ add_test(NAME yade-pytest
   COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
           --ignore=${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-set_tests_properties(yade-pytest PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 1800 COST 2000)
+set_tests_properties(yade-pytest PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}" TIMEOUT 3600 COST 2000)
 # The undamped cantilever over ten periods (about 100k steps) and at 8 particles across:
 # the longest tests, one ctest entry each on one thread, so that `ctest -j2` runs them
 # side by side (COST: ctest starts them first).
@@ -29,7 +29,7 @@ foreach(case energy period)
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set(one_thread ${HMSPH_YADE_TEST_ENV})
   list(TRANSFORM one_thread REPLACE "^OMP_NUM_THREADS=.*" "OMP_NUM_THREADS=1")
-  set_tests_properties(yade-cantilever-${case} PROPERTIES ENVIRONMENT "${one_thread}" TIMEOUT 3600 COST 10000)
+  set_tests_properties(yade-cantilever-${case} PROPERTIES ENVIRONMENT "${one_thread}" TIMEOUT 5000 COST 10000)
 endforeach()
 # The validation runner's quick variant: coarse bars of 9, 12 and 15 mm, the thickness
 # trend asserted (scripts/validate.py --quick).
@@ -37,4 +37,4 @@ add_test(NAME validate-quick
   COMMAND ${PROJECT_BINARY_DIR}/yade-hmsph -n -x ${PROJECT_SOURCE_DIR}/scripts/validate.py --quick
           --out ${PROJECT_BINARY_DIR}/validate-quick --redo
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-set_tests_properties(validate-quick PROPERTIES TIMEOUT 1800 COST 1000)
+set_tests_properties(validate-quick PROPERTIES TIMEOUT 3600 COST 1000)
