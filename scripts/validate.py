@@ -17,8 +17,9 @@ The trends (the name, what is asserted, and its tolerance):
   crack spacing grows from 8 to 16 mm;
 - ``disc-thickness``: thinner discs crack more densely: the crack length per area and the
   crack intensity factor fall from 4 to 8 to 16 mm, and the top cracks at every thickness;
-- ``rate``: doubling the shrinkage ramp of the default bar moves its crack count and mean
-  spacing by at most 10 %;
+- ``rate``, ``rate-slower`` and ``rate-slowest``: doubling the shrinkage ramp of the default
+  bar (0.3 -> 0.6 s, 0.6 -> 1.2 s, 1.2 -> 2.4 s) moves its crack count and mean spacing by
+  at most 10 %;
 - ``lattice``: the bar's lattice turned by 45 degrees changes the crack count and mean
   spacing by at most 15 %; the lattice adds no tilt: the mean absolute angle of the
   cracks from transverse differs by at most 5 degrees between the two lattices, and their
@@ -68,6 +69,8 @@ def cases(quick: bool) -> dict:
     c = {f"bar-h{h}": ("bar", {"thickness": h}) for h in (8, 12, 16)}
     c.update({f"disc-h{h}": ("disc", {"thickness": h}) for h in (4, 8, 16)})
     c["bar-h8-ramp0.6"] = ("bar", {"thickness": 8, "duration": 0.6})
+    c["bar-h8-ramp1.2"] = ("bar", {"thickness": 8, "duration": 1.2})
+    c["bar-h8-ramp2.4"] = ("bar", {"thickness": 8, "duration": 2.4})
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
@@ -85,6 +88,8 @@ def trends(quick: bool) -> dict:
         "bar-thickness": ["bar-h8", "bar-h12", "bar-h16"],
         "disc-thickness": ["disc-h4", "disc-h8", "disc-h16"],
         "rate": ["bar-h8", "bar-h8-ramp0.6"],
+        "rate-slower": ["bar-h8-ramp0.6", "bar-h8-ramp1.2"],
+        "rate-slowest": ["bar-h8-ramp1.2", "bar-h8-ramp2.4"],
         "lattice": ["bar-h8", "bar-h8-lattice45"],
     }
 
@@ -206,7 +211,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
         cif = [x["cif"] for x in r]
         ok = all(a > b for a, b in zip(q, q[1:])) and all(a > b for a, b in zip(cif, cif[1:])) and min(q) > 0
         what = f"crack length per area {_fmt(q)} 1/m and CIF {_fmt(cif, 3)} (both falling, none zero)"
-    elif name == "rate":
+    elif name in ("rate", "rate-slower", "rate-slowest"):
         a, b = (rows[c] for c in needed)
         dn, okn = _within(a["transverse_cracks"], b["transverse_cracks"], RATE_TOLERANCE)
         ds, oks = _within(a["transverse_spacing_mm"], b["transverse_spacing_mm"], RATE_TOLERANCE)
