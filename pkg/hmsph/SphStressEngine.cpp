@@ -146,15 +146,7 @@ void SphStressEngine::collectPairs(int threads) {
     }
     neighbours_.resize(2 * nPairs);
     if (same) {
-#pragma omp parallel for schedule(static, 1) num_threads(chunks)
-        for (int t = 0; t < lists; ++t) {
-            const long* slot = slots_.data() + 2 * offset[t];
-            for (size_t q = 0; q < chunks_[t].size(); ++q) {
-                const Pair& p = chunks_[t][q];
-                neighbours_[slot[2 * q]] = {p.k2, p.gradient};
-                neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient};
-            }
-        }
+        refreshPairs(threads);
         return;
     }
     rowStart_.assign(n + 1, 0);
