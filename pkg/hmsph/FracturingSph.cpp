@@ -210,8 +210,9 @@ void Ip2_FracturingSphMat_FracturingSphMat_SphPhys::go(const shared_ptr<Material
     const auto* p1 = static_cast<const SphParticle*>(bodies[I->id1]->shape.get());
     const auto* p2 = static_cast<const SphParticle*>(bodies[I->id2]->shape.get());
     shared_ptr<SphPhys> ph(new SphPhys);
-    ph->smoothingLength = 0.5 * (p1->smoothingLength + p2->smoothingLength);
-    ph->kernel = static_cast<int>(a.kernelType());
+    const hmsph::Kernel kernel = SphPhys::pairKernel(a, p1->smoothingLength, p2->smoothingLength);
+    ph->smoothingLength = kernel.smoothing_length();
+    ph->kernel = static_cast<int>(kernel.type());
     ph->soundSpeed = 0.5 * (a.pWaveSpeed() + b.pWaveSpeed());
     ph->kernelAtSpacing = ph->makeKernel().value(0.5 * (p1->spacing + p2->spacing));
     ph->alpha = 0.5 * (a.viscosityAlpha + b.viscosityAlpha);

@@ -358,6 +358,11 @@ public:
           "zero-energy modes of the particle discretisation.");
     }
     hmsph::Kernel makeKernel() const { return hmsph::Kernel(static_cast<hmsph::KernelType>(kernel), smoothingLength); }
+    // The kernel of a pair (1, 2): material 1's kernel at the mean smoothing length. Ip2
+    // stores it (kernel, smoothingLength); SphStressEngine uses it for its virtual pairs.
+    static hmsph::Kernel pairKernel(const FracturingSphMat& m1, Real h1, Real h2) {
+        return hmsph::Kernel(m1.kernelType(), 0.5 * (h1 + h2));
+    }
 };
 
 class Ig2_SphParticle_SphParticle_SphGeom : public IGeomFunctor {

@@ -252,8 +252,8 @@ void SphStressEngine::findVirtualPairs() {
                         const Vector3r rij = a.state->pos - b.state->pos;
                         const Real support = a.shape->smoothingLength + b.shape->smoothingLength;
                         if (rij.norm() >= support) continue;
-                        const hmsph::Kernel kernel(a.material->kernelType(),
-                                                   0.5 * (a.shape->smoothingLength + b.shape->smoothingLength));
+                        const hmsph::Kernel kernel =
+                            SphPhys::pairKernel(*a.material, a.shape->smoothingLength, b.shape->smoothingLength);
                         virtualPairs_.push_back({k, it->second, Vector3r(kernel.gradient(rij)), nullptr, nullptr});
                     }
                 }
