@@ -26,7 +26,8 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
-The damping study (0.3 / 0.6 / 0.8 at the default ramp) is tabulated, not asserted.
+The damping study (0.3 / 0.6 / 0.8 at the default ramp) and the seed study (strength
+fields 1, 2, 3) are tabulated, not asserted.
 Outputs in --out (default out/validate, or out/validate-quick): one folder per case,
 ``results.json`` (the rows, the trends with their verdicts, the commit),
 ``validation.md`` (the tables) and ``thickness.png``.
@@ -71,6 +72,9 @@ def cases(quick: bool) -> dict:
     c["bar-h8-ramp0.6"] = ("bar", {"thickness": 8, "duration": 0.6})
     c["bar-h8-ramp1.2"] = ("bar", {"thickness": 8, "duration": 1.2})
     c["bar-h8-ramp2.4"] = ("bar", {"thickness": 8, "duration": 2.4})
+    # the scatter of the pattern between strength fields, at the default ramp
+    c["bar-h8-seed2"] = ("bar", {"thickness": 8, "seed": 2})
+    c["bar-h8-seed3"] = ("bar", {"thickness": 8, "seed": 3})
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
