@@ -190,7 +190,7 @@ void SphStressEngine::collectPairs(int threads) {
 // rows, through the slots of their entries.
 void SphStressEngine::refreshPairs(int threads) {
     const int lists = chunks_.size();
-#pragma omp parallel for schedule(static, 1) num_threads(std::max(1, std::min(threads, lists - 1)))
+#pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
     for (int t = 0; t < lists; ++t) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
@@ -620,7 +620,7 @@ void SphStressEngine::pairForces(int threads) {
         sides_[k] = {s.stress, s.artificialStress, s.velGrad,    s.correction,      s.mass,
                      s.rho,    s.maxDamage,        s.isBoundary, !s.severed.empty()};
     }
-#pragma omp parallel for schedule(static, 1) num_threads(std::max(1, std::min(threads, lists - 1)))
+#pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
     for (int t = 0; t < lists; ++t) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
         for (size_t q = 0; q < chunks_[t].size(); ++q) {

@@ -4,6 +4,7 @@
 #include "FracturingSph.hpp"
 #include <hmsph/yade/Engine.hpp>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -135,6 +136,9 @@ private:
     size_t interactionCount_ = 0;   // the interactions then
     std::vector<Pair> uncutVirtualPairs_;
     void refreshPairs(int threads);
+    // Threads of the loops over the chunks of the pair list: one per chunk of the
+    // interactions (the last list, the virtual pairs, goes to one of them).
+    int chunkThreads(int threads) const { return std::max(1, std::min(threads, int(chunks_.size()) - 1)); }
     std::vector<VirtualParticle> virtualParticles_; // the virtual particles the list was found for
     std::vector<Pair> virtualPairs_;                // all their pairs, cut ones included
     bool virtualParticlesMoved() const;

@@ -17,18 +17,15 @@ set_tests_properties(yade-pytest PROPERTIES ENVIRONMENT "${HMSPH_YADE_TEST_ENV}"
 # The undamped cantilever over ten periods (about 100k steps) and at 8 particles across:
 # the longest tests, one ctest entry each on one thread, so that `ctest -j2` runs them
 # side by side (COST: ctest starts them first).
-foreach(case energy period)
-  if(case STREQUAL "energy")
-    set(select "ten_periods")
-  else()
-    set(select "eight_particles")
-  endif()
+set(one_thread ${HMSPH_YADE_TEST_ENV})
+list(TRANSFORM one_thread REPLACE "^OMP_NUM_THREADS=.*" "OMP_NUM_THREADS=1")
+set(cantilever_cases energy period)
+set(cantilever_tests ten_periods eight_particles) # pytest -k of each
+foreach(case select IN ZIP_LISTS cantilever_cases cantilever_tests)
   add_test(NAME yade-cantilever-${case}
     COMMAND ${HMSPH_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_cantilever.py -k ${select}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set(one_thread ${HMSPH_YADE_TEST_ENV})
-  list(TRANSFORM one_thread REPLACE "^OMP_NUM_THREADS=.*" "OMP_NUM_THREADS=1")
   set_tests_properties(yade-cantilever-${case} PROPERTIES ENVIRONMENT "${one_thread}" TIMEOUT 5000 COST 10000)
 endforeach()
 # The validation runner's quick variant: coarse bars of 9, 12 and 15 mm, the thickness
