@@ -50,6 +50,8 @@ FracturingSphMat::FracturingSphMat() {
     poisson = clay.poisson_ratio;
     frictionAngle = clay.friction_angle_rad;
     density = hmsph::slurry_density(hmsph::kWerribeeSampleGwc, hmsph::kWerribeeSolidsGravity);
+    dryDensity = density / (1 + referenceWaterContent);
+    shrinkageCoefficient = dryDensity / 1000;
 }
 
 void FracturingSphMat::postLoad() {
@@ -79,6 +81,41 @@ void FracturingSphMat::postLoad() {
         throw std::invalid_argument("FracturingSphMat.kernel must be 'CubicSpline' or 'WendlandC2', got '" + kernel +
                                     "'");
     parameters().validate(); // the physics core's own check, as a last guard
+    requirePositive(c, "dryDensity", dryDensity);
+    for (auto [name, value] : {std::pair<const char*, Real>{"referenceWaterContent", referenceWaterContent},
+                               {"residualWaterContent", residualWaterContent},
+                               {"shrinkageLimit", shrinkageLimit}})
+        requireNonNegative(c, name, value);
+    requireNonNegative(c, "shrinkageCoefficient", shrinkageCoefficient);
+    try {
+        diffusivityModel().validate();
+    } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        const std::string attr =
+            what.find("table") != std::string::npos
+                ? "diffusivityTableWater / diffusivityTableValue"
+                : (what.find("exponent") != std::string::npos ? "diffusivityExponent" : "diffusivity");
+        throw std::invalid_argument("FracturingSphMat." + attr + ": " + what);
+    }
+}
+
+hmsph::DiffusivityLaw FracturingSphMat::diffusivityModel() const {
+    hmsph::DiffusivityLaw law;
+    try {
+        law.form = hmsph::DiffusivityLaw::parse(diffusivityLaw);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("FracturingSphMat.diffusivityLaw: ") + e.what());
+    }
+    law.value = diffusivity;
+    law.exponent = diffusivityExponent;
+    law.reference = referenceWaterContent;
+    law.water.assign(diffusivityTableWater.begin(), diffusivityTableWater.end());
+    law.table.assign(diffusivityTableValue.begin(), diffusivityTableValue.end());
+    return law;
+}
+
+hmsph::ShrinkageLaw FracturingSphMat::shrinkageModel() const {
+    return {shrinkageCoefficient, shrinkageLimit, referenceWaterContent};
 }
 
 hmsph::MaterialParameters FracturingSphMat::parameters() const {
@@ -115,6 +152,8 @@ bool FracturingSphMat::stateTypeOk(State* s) const {
 // ---------------------------------------------------------------- FracturingSphState
 void FracturingSphState::postLoad() {
     requirePositive("FracturingSphState", "strengthFactor", strengthFactor);
+    requireNonNegative("FracturingSphState", "waterContent", waterContent);
+    requireNonNegative("FracturingSphState", "dryingArea", dryingArea);
 }
 
 bool FracturingSphState::isSevered(int otherId) const {

@@ -95,6 +95,16 @@ public:
     Real viscosityBeta = 0.0;             // Monaghan beta
     Real artificialStressEpsilon = 0.3;   // Monaghan/Gray epsilon
     Real artificialStressExponent = 2.55; // exponent n of f_ij = W(r)/W(dx)
+    // moisture (SphMoistureEngine); water contents are gravimetric fractions (0.8 = 80 % GWC)
+    Real dryDensity = 0; // rho_d [kg/m^3]; the constructor: the slurry's at 80 %
+    std::string diffusivityLaw = "constant";
+    Real diffusivity = 1e-8;                                        // D at referenceWaterContent [m^2/s]
+    Real diffusivityExponent = 0;                                   // d ln D / dw, exponential law [-]
+    std::vector<Real> diffusivityTableWater, diffusivityTableValue; // table law [-], [m^2/s]
+    Real referenceWaterContent = 0.8; // w of the material's properties, zero shrinkage [-]
+    Real residualWaterContent = 0.05; // evaporation stops here [-]
+    Real shrinkageCoefficient = 0;    // volumetric strain per unit w [-]; constructor: rho_d / rho_w
+    Real shrinkageLimit = 0.2;        // no shrinkage below [-]
 
     FracturingSphMat();
     HMSPH_CLASS(FracturingSphMat, FrictMat,
@@ -152,6 +162,36 @@ public:
           "Artificial stress epsilon against the tensile instability [-] (0.3-0.5; 0 switches it off).");
         v(&FracturingSphMat::artificialStressExponent, "artificialStressExponent",
           "Exponent n of the artificial stress factor (W(r)/W(dx))^n [-] (2.55-4).");
+        v(&FracturingSphMat::dryDensity, "dryDensity",
+          "Dry density rho_d, mass of solids per unit volume [kg/m^3], for SphMoistureEngine: a particle holds "
+          "rho_d spacing^3 of solids and rho_d spacing^3 w of water. Default: the saturated slurry of the default "
+          "density, at 80 % water content with solids of specific gravity 2.7 (854.4).");
+        v(&FracturingSphMat::diffusivityLaw, "diffusivityLaw",
+          "Law of the moisture diffusivity D(w): 'constant' (diffusivity), 'exponential' (diffusivity x "
+          "exp(diffusivityExponent (w - referenceWaterContent))) or 'table' (linear between the points "
+          "(diffusivityTableWater, diffusivityTableValue); water contents outside the table are refused).");
+        v(&FracturingSphMat::diffusivity, "diffusivity",
+          "Moisture diffusivity D at referenceWaterContent [m^2/s] ('constant' and 'exponential' laws). Default "
+          "1e-8, a value of the order reported for clays (1e-9 to 1e-7), not a measurement on Werribee clay.");
+        v(&FracturingSphMat::diffusivityExponent, "diffusivityExponent",
+          "d ln D / dw of the 'exponential' law [-] (per unit water content: 10 means D changes e-fold over 10 % "
+          "GWC).");
+        v(&FracturingSphMat::diffusivityTableWater, "diffusivityTableWater",
+          "Water contents of the 'table' law, increasing [-].");
+        v(&FracturingSphMat::diffusivityTableValue, "diffusivityTableValue",
+          "Diffusivities of the 'table' law at diffusivityTableWater [m^2/s], positive.");
+        v(&FracturingSphMat::referenceWaterContent, "referenceWaterContent",
+          "Water content w0 the material's properties belong to, where the shrinkage strain is zero and the "
+          "exponential diffusivity equals diffusivity [-] (0.8: the samples' 80 % GWC).");
+        v(&FracturingSphMat::residualWaterContent, "residualWaterContent",
+          "Water content below which a drying surface evaporates no more (air-dry) [-], >= 0.");
+        v(&FracturingSphMat::shrinkageCoefficient, "shrinkageCoefficient",
+          "Volumetric shrinkage strain per unit water content lost, above shrinkageLimit [-]: SphMoistureEngine "
+          "imposes the eigenstrain shrinkageCoefficient (max(w, shrinkageLimit) - referenceWaterContent). Default: "
+          "dryDensity / 1000, the volume of the water a saturated clay loses (normal shrinkage).");
+        v(&FracturingSphMat::shrinkageLimit, "shrinkageLimit",
+          "Shrinkage limit w_SL [-]: below it the clay loses water without shrinking (air enters the pores). Default "
+          "0.2, a choice made here (no measured value for Werribee clay).");
     }
     void postLoad();
     shared_ptr<State> newAssocState() const override;
@@ -160,7 +200,9 @@ public:
     // The physics core's parameters and kernel type of this material.
     hmsph::MaterialParameters parameters() const;
     hmsph::KernelType kernelType() const;
-    Real pWaveSpeed() const; // sqrt((K + 4G/3)/rho) [m/s]
+    Real pWaveSpeed() const;                        // sqrt((K + 4G/3)/rho) [m/s]
+    hmsph::DiffusivityLaw diffusivityModel() const; // D(w) of the physics core
+    hmsph::ShrinkageLaw shrinkageModel() const;     // its shrinkage law
 };
 
 class FracturingSphState : public State {
@@ -195,6 +237,9 @@ public:
     Real crackWork = 0;                             // work of the traction on the current crack's jump [J/m^2]
     Real fractureEnergy = 0;                        // energy dissipated by the cracks closed so far [J/m^2]
     Real dissipation = 0;                           // energy dissipated by all cracks of the particle [J/m^2]
+    Real waterContent = 0.8;                        // gravimetric water content w [-]
+    Real dryingArea = 0;                            // area of drying surface (not crack faces) [m^2]
+    Real crackFaceArea = 0;                         // area of its crack faces (SphMoistureEngine) [m^2]
 
     FracturingSphState() { createIndex(); }
     HMSPH_CLASS(FracturingSphState, State,
@@ -259,6 +304,17 @@ public:
         v(&FracturingSphState::dissipation, "dissipation",
           "Energy dissipated by all the particle's cracks, per unit crack area [J/m^2]: fractureEnergy + crackWork - "
           "the energy still stored in the crack. Times the crack area V/H it gives Joules.");
+        v(&FracturingSphState::waterContent, "waterContent",
+          "Gravimetric water content w, mass of water over mass of solids [-] (0.8 = 80 % GWC). SphMoistureEngine "
+          "advances it; a virtual particle with a mirror takes its mirror's.");
+        v(&FracturingSphState::dryingArea, "dryingArea",
+          "Area of the sample's drying surface (the top of a mould, say) this particle evaporates through [m^2], "
+          ">= 0; 0 for a sealed particle. hmsph.scene.add_sample sets spacing^2 on the top layer when asked to.");
+        v(&FracturingSphState::crackFaceArea, "crackFaceArea",
+          "Area of crack face this particle exposes [m^2], set by SphMoistureEngine from the pairs cut by full "
+          "fractures: 2 V_i |sum_j V_j grad_i W_ij| over its cut neighbours j, which, summed over one side of a plane "
+          "cut through a lattice, is the area of the cut.",
+          hmsph::reg::ReadOnly);
     }
     template <class C>
     static void pyExtras(C& cls) {

@@ -57,6 +57,13 @@ def material(props=None, **overrides):
             kw["frictionAngle"] = math.radians(float(d["friction_angle_deg"]))
         if d.get("name"):
             kw["label"] = str(d["name"])
+        # a clay defined by its water content: its solids, and the water content its
+        # properties belong to (SphMoistureEngine)
+        if d.get("gwc") is not None and "density" in kw:
+            w0 = float(d["gwc"]) / 100.0
+            kw["referenceWaterContent"] = w0
+            kw["dryDensity"] = kw["density"] / (1.0 + w0)
+            kw["shrinkageCoefficient"] = kw["dryDensity"] / 1000.0
     kw.update(overrides)
     return w.FracturingSphMat(**kw)
 
@@ -95,7 +102,15 @@ def particle(center, spacing, mat, boundary=False):
     return b
 
 
-def add_sample(sample, mat, boundary_material=None, shrinkage=None, strength=None):
+def add_sample(
+    sample,
+    mat,
+    boundary_material=None,
+    shrinkage=None,
+    strength=None,
+    water_content=None,
+    drying_surface=None,
+):
     """Appends every particle of a hmsph.samples.Sample to O.bodies; returns their ids
     (same order as sample.positions). Virtual particles get boundary_material (default: mat)
     and mirror the real particle at their reflection in the base (FracturingSphState.mirror).
@@ -103,7 +118,13 @@ def add_sample(sample, mat, boundary_material=None, shrinkage=None, strength=Non
     shrinkage: optional per-particle final volumetric shrinkage (array of n_real or
     n_particles values) stored in FracturingSphState.finalShrinkage.
     strength: optional per-particle strength factors (n_real or n_particles positive
-    values, e.g. hmsph.materials.strength_field) stored in FracturingSphState.strengthFactor."""
+    values, e.g. hmsph.materials.strength_field) stored in FracturingSphState.strengthFactor.
+    water_content: optional gravimetric water content [-] (0.8 = 80 % GWC), one value or
+    one per particle / real particle, stored in FracturingSphState.waterContent (default:
+    the material's referenceWaterContent).
+    drying_surface: None (sealed) or 'top': the top layer of real particles (within half a
+    spacing of the highest) gets FracturingSphState.dryingArea = spacing^2, the area it
+    evaporates through (SphMoistureEngine)."""
     O, w = _yade()
     pos = np.asarray(sample.positions, dtype=float)
     virt = np.asarray(sample.is_virtual, dtype=bool)
@@ -115,6 +136,19 @@ def add_sample(sample, mat, boundary_material=None, shrinkage=None, strength=Non
         strength = _per_particle("strength", strength, virt, fill=1.0)
         if not np.all(strength > 0):
             raise ValueError("strength must hold positive factors")
+    if drying_surface not in (None, "top"):
+        raise ValueError(f"drying_surface must be None or 'top', got {drying_surface!r}")
+    if water_content is None:
+        water_content = mat.referenceWaterContent
+    if np.ndim(water_content) == 0:
+        water_content = np.full(len(virt), float(checks.non_negative("water_content", water_content, "-")))
+    water_content = _per_particle("water_content", water_content, virt, fill=float(mat.referenceWaterContent))
+    if not np.all(water_content >= 0):
+        raise ValueError("water_content must be non-negative (a fraction: 0.8 for 80 % GWC)")
+    top = np.zeros(len(virt), dtype=bool)
+    if drying_surface == "top" and (~virt).any():
+        ztop = pos[~virt, 2].max()
+        top = ~virt & (pos[:, 2] > ztop - 0.5 * sample.spacing)
     bmat = boundary_material or mat
     bodies = []
     for k, (p, v) in enumerate(zip(pos, virt)):
@@ -123,6 +157,9 @@ def add_sample(sample, mat, boundary_material=None, shrinkage=None, strength=Non
             b.state.finalShrinkage = float(shrinkage[k])
         if strength is not None:
             b.state.strengthFactor = float(strength[k])
+        b.state.waterContent = float(water_content[k])
+        if top[k]:
+            b.state.dryingArea = float(sample.spacing) ** 2
         bodies.append(b)
     ids = O.bodies.append(bodies)
     # The base is rigid and rough: each virtual particle takes the stress of the real
@@ -170,10 +207,14 @@ def mirror_across(virtual_ids, real_ids, point, normal, spacing):
     return found
 
 
-def engines(damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0), verlet=-0.1):
+def engines(
+    damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0), verlet=-0.1, moisture=None
+):
     """The engine list of an SPH run, in YADE's order:
     ForceResetter, InsertionSortCollider(Bo1_SphParticle_Aabb), InteractionLoop(Ig2, Ip2, Law2),
-    SphStressEngine, [shrinkage], SphTimeStepper, *extra, NewtonIntegrator(damping).
+    SphStressEngine, [shrinkage], [moisture], SphTimeStepper, *extra, NewtonIntegrator(damping).
+
+    moisture: a SphMoistureEngine (drying); with its shrinkage on, leave shrinkage None.
 
     verlet: the collider's verletDist (negative: a fraction of the smallest radius,
     i.e. of half the spacing). SPH pairs live within 2h, so a small sweep distance keeps
@@ -198,6 +239,10 @@ def engines(damping=0.5, shrinkage=None, courant=0.3, extra=(), gravity=(0, 0, 0
     ]
     if shrinkage is not None:
         e.append(shrinkage)
+    if moisture is not None:
+        if not isinstance(moisture, w.SphMoistureEngine):
+            raise ValueError(f"moisture must be a SphMoistureEngine, got {type(moisture).__name__}")
+        e.append(moisture)
     e.append(w.SphTimeStepper(courant=courant, label="sphTimeStepper"))
     e.extend(extra)
     e.append(w.NewtonIntegrator(damping=float(damping), gravity=tuple(gravity), label="newton"))
@@ -219,7 +264,8 @@ def fields(include_boundary=False):
     """Per-particle numpy arrays of the current scene: id, pos, refPos, vel, stress (N x 3 x 3),
     damage, maxDamage, fullFractures, crackActive, crackNormal, opening, isBoundary, shrinkage,
     strengthFactor, and ``dissipated``: the energy the particle's cracks dissipated [J]
-    (FracturingSphState.dissipation x crackArea)."""
+    (FracturingSphState.dissipation x crackArea); waterContent [-], dryingArea and
+    crackFaceArea [m^2] (drying, SphMoistureEngine)."""
     O, w = _yade()
     out = {
         k: []
@@ -239,6 +285,9 @@ def fields(include_boundary=False):
             "shrinkage",
             "strengthFactor",
             "dissipated",
+            "waterContent",
+            "dryingArea",
+            "crackFaceArea",
         )
     }
     for b in O.bodies:
@@ -263,4 +312,7 @@ def fields(include_boundary=False):
         out["shrinkage"].append(s.shrinkage)
         out["strengthFactor"].append(s.strengthFactor)
         out["dissipated"].append(s.dissipation * s.crackArea)
+        out["waterContent"].append(s.waterContent)
+        out["dryingArea"].append(s.dryingArea)
+        out["crackFaceArea"].append(s.crackFaceArea)
     return {k: np.asarray(v) for k, v in out.items()}

@@ -5,6 +5,7 @@ add_executable(hmsph_physics_tests
   test_fracturing_particle.cpp
   test_kernels.cpp
   test_material.cpp
+  test_moisture.cpp
   test_sph.cpp)
 target_link_libraries(hmsph_physics_tests PRIVATE hmsph_physics GTest::gtest_main)
 target_compile_options(hmsph_physics_tests PRIVATE -Wall -Wextra)

@@ -5,6 +5,7 @@ add_library(hmsph_physics STATIC
   fracturing_particle.cpp
   kernels.cpp
   material.cpp
+  moisture.cpp
   sph.cpp)
 # Headers are included as "hmsph/physics/<name>.hpp".
 target_include_directories(hmsph_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)

@@ -6,5 +6,6 @@
 #include "hmsph/physics/fracturing_particle.hpp"
 #include "hmsph/physics/kernels.hpp"
 #include "hmsph/physics/material.hpp"
+#include "hmsph/physics/moisture.hpp"
 #include "hmsph/physics/sph.hpp"
 #include "hmsph/physics/types.hpp"

@@ -1,0 +1,241 @@
+"""Drying: SphMoistureEngine's water balance, evaporation, crack faces, coupling to the
+shrinkage, restart, and its errors."""
+import math
+
+import numpy as np
+import pytest
+from yade import O, wrapper as w
+
+import hmsph.samples as smp
+import hmsph.scene as hs
+
+
+def _bar(length=0.02, width=0.008, thickness=0.008, dx=0.002, water=None, drying="top", **mat):
+    m = hs.material(**mat)
+    ids = hs.add_sample(
+        smp.werribee_bar(length=length, width=width, thickness=thickness, spacing=dx),
+        m,
+        water_content=water,
+        drying_surface=drying,
+    )
+    return m, ids
+
+
+def _run(engine, steps, dt=1e-5):
+    O.engines = hs.engines(damping=0.6, moisture=engine)
+    O.engines = [e for e in O.engines if not isinstance(e, w.SphTimeStepper)]
+    O.dt = dt
+    O.run(steps, True)
+
+
+def _real():
+    return [b.state for b in O.bodies if isinstance(b.shape, w.SphParticle) and not b.state.isBoundary]
+
+
+def _water(mat, dx):
+    return sum(s.waterContent for s in _real()) * mat.dryDensity * dx**3
+
+
+def test_a_sealed_bar_on_its_base_conserves_water_to_round_off():
+    rng = np.random.default_rng(3)
+    m, ids = _bar(drying=None)
+    n = len(_real())
+    water = rng.uniform(0.4, 0.8, n)
+    for s, x in zip(_real(), water):
+        s.waterContent = float(x)
+    m.diffusivityLaw = "exponential"
+    m.diffusivityExponent = 6.0
+    before = _water(m, 0.002)
+    engine = w.SphMoistureEngine(surfaceLaw="sealed", shrinkage=False, timeScale=1e7)
+    _run(engine, 20)  # 2000 s of drying time
+    after = np.array([s.waterContent for s in _real()])
+    assert engine.dryingTime == pytest.approx(2000.0, rel=1e-12)
+    assert engine.water == pytest.approx(_water(m, 0.002), rel=1e-14)
+    assert engine.water / before == pytest.approx(1.0, abs=1e-13)  # water conserved
+    assert engine.evaporated == 0.0
+    assert after.std() < 0.5 * water.std()  # and it diffused
+    assert after.min() >= water.min() and after.max() <= water.max()  # no new extremum
+    # the base's images show their mirror's water content
+    for b in O.bodies:
+        if b.state.isBoundary and b.state.mirror >= 0:
+            assert b.state.waterContent == O.bodies[b.state.mirror].state.waterContent
+
+
+def test_a_constant_flux_removes_flux_times_area_from_the_top():
+    dx, length, width = 0.002, 0.02, 0.008
+    m, ids = _bar(length=length, width=width, dx=dx)
+    top = [s for s in _real() if s.dryingArea > 0]
+    assert len(top) == (length / dx) * (width / dx)
+    assert sum(s.dryingArea for s in top) == pytest.approx(length * width, rel=1e-12)
+    before = _water(m, dx)
+    flux = 2.3e-5
+    engine = w.SphMoistureEngine(surfaceLaw="flux", evaporationFlux=flux, shrinkage=False, timeScale=1e7)
+    _run(engine, 40)  # 4000 s
+    removed = before - _water(m, dx)
+    assert engine.surfaceArea == pytest.approx(length * width, rel=1e-12)
+    assert removed == pytest.approx(flux * length * width * 4000.0, rel=5e-3)
+    assert engine.evaporated == pytest.approx(removed, rel=1e-9)
+    # it dries from the top: the water content grows downwards, layer by layer
+    z = np.array([s.refPos[2] for s in _real()])
+    wc = np.array([s.waterContent for s in _real()])
+    layers = [wc[np.isclose(z, zk)].mean() for zk in np.unique(z)]
+    assert all(a > b for a, b in zip(layers, layers[1:]))
+    assert layers[0] < 0.8 and layers[-1] < layers[0] - 1e-4
+
+
+def test_the_flux_stops_at_the_residual_water_content():
+    m, ids = _bar(water=0.06, residualWaterContent=0.05)
+    engine = w.SphMoistureEngine(surfaceLaw="flux", evaporationFlux=1e-3, shrinkage=False, timeScale=1e7)
+    _run(engine, 50)
+    wc = np.array([s.waterContent for s in _real()])
+    assert wc.min() >= 0.05 - 1e-15
+    assert wc[[s.dryingArea > 0 for s in _real()]].max() < 0.0501  # the top reached it
+    assert engine.evaporated == pytest.approx(
+        (0.06 - engine.meanWaterContent) * m.dryDensity * 0.002**3 * len(wc), rel=1e-9
+    )
+
+
+def test_an_exchange_law_relaxes_the_top_towards_the_air():
+    m, ids = _bar()
+    k = 1e-7
+    engine = w.SphMoistureEngine(
+        surfaceLaw="exchange", transferCoefficient=k, airWaterContent=0.1, shrinkage=False, timeScale=1e5
+    )
+    _run(engine, 1)  # one step of 1 s: the initial rate, k rho_d (w - w_air) A
+    A = 0.02 * 0.008
+    assert engine.evaporated == pytest.approx(k * m.dryDensity * (0.8 - 0.1) * A * 1.0, rel=1e-6)
+
+
+def _cut_across(x_cut, z_min=-1.0):
+    """Severs, in both particles' lists, every pair of particles (real, or a real and a
+    virtual one, as a fracture does) that crosses the plane x = x_cut with both above z_min."""
+    every = [b for b in O.bodies if isinstance(b.shape, w.SphParticle)]
+    cut = 0
+    for a in every:
+        for b in every:
+            pa, pb = a.state.refPos, b.state.refPos
+            if a.state.isBoundary and b.state.isBoundary:
+                continue
+            near = (pa - pb).norm() < 2.6 * a.shape.spacing * 1.0001  # within the support 2h
+            if pa[0] < x_cut < pb[0] and min(pa[2], pb[2]) > z_min and near:
+                a.state.severed = sorted(list(a.state.severed) + [b.id])
+                b.state.severed = sorted(list(b.state.severed) + [a.id])
+                cut += 1
+    return cut
+
+
+def test_a_cut_across_the_bar_exposes_the_area_of_its_two_faces():
+    """A cut through a section of 4 x 4 particles exposes its area within 4 %, one of 8 x 8
+    within 1.5 % (the estimate is off over a kernel's width along the section's edges)."""
+    errors = []
+    for width, tol in ((0.008, 0.04), (0.016, 0.015)):
+        O.reset()
+        _bar(width=width, thickness=width, dx=0.002, drying=None)
+        assert _cut_across(0.01) > 0
+        engine = w.SphMoistureEngine(surfaceLaw="sealed", shrinkage=False)
+        _run(engine, 1)
+        left = sum(s.crackFaceArea for s in _real() if s.refPos[0] < 0.01)
+        right = sum(s.crackFaceArea for s in _real() if s.refPos[0] > 0.01)
+        assert left == pytest.approx(width * width, rel=tol)
+        assert right == pytest.approx(left, rel=1e-9)
+        assert engine.crackArea == pytest.approx(left + right, rel=1e-12)
+        errors.append(abs(left / width**2 - 1))
+    assert errors[1] < 0.6 * errors[0]
+
+
+def test_a_bar_with_a_slot_dries_faster_by_its_exposed_area():
+    """A slot half the thickness deep across the bar: the evaporation rate grows by the
+    slot's two faces over the top's area (within 10 %)."""
+    dx, length, width, thickness = 0.002, 0.02, 0.008, 0.008
+    rates = []
+    for slot in (False, True):
+        O.reset()
+        m, ids = _bar(length=length, width=width, thickness=thickness, dx=dx)
+        if slot:
+            _cut_across(0.01, z_min=thickness / 2)
+        engine = w.SphMoistureEngine(
+            surfaceLaw="flux", evaporationFlux=2.3e-5, shrinkage=False, timeScale=1e6
+        )
+        _run(engine, 10)
+        rates.append(engine.evaporated / engine.dryingTime)
+    top, slot_faces = length * width, 2 * width * thickness / 2
+    assert rates[1] / rates[0] == pytest.approx((top + slot_faces) / top, rel=0.10)
+    assert rates[1] / rates[0] > 1.3
+
+
+def test_the_water_content_sets_the_shrinkage_through_the_material_law():
+    m, ids = _bar(shrinkageLimit=0.3)
+    assert m.shrinkageCoefficient == pytest.approx(m.dryDensity / 1000, rel=1e-12)
+    rng = np.random.default_rng(5)
+    for s in _real():
+        s.waterContent = float(rng.uniform(0.2, 0.8))
+    engine = w.SphMoistureEngine(surfaceLaw="sealed", timeScale=1e-6)  # next to no diffusion
+    _run(engine, 1)
+    for s in _real():
+        expected = m.shrinkageCoefficient * (max(s.waterContent, 0.3) - 0.8)
+        assert s.shrinkageTarget == pytest.approx(expected, rel=1e-12, abs=1e-15)
+
+
+def test_a_material_from_a_water_content_gets_its_dry_density():
+    import hmsph.materials as mats
+
+    m = hs.material(mats.werribee_clay(60))
+    assert m.referenceWaterContent == pytest.approx(0.6)
+    assert m.dryDensity == pytest.approx(m.density / 1.6, rel=1e-12)
+    default = hs.material()
+    assert default.dryDensity == pytest.approx(default.density / 1.8, rel=1e-12)  # the slurry at 80 %
+    assert default.dryDensity == pytest.approx(854.4, abs=0.1)
+
+
+def test_a_restart_continues_the_drying_bit_for_bit(tmp_scene_file):
+    m, ids = _bar()
+    engine = w.SphMoistureEngine(evaporationFlux=2.3e-5, timeScale=1e6)
+    _run(engine, 5)
+    f = tmp_scene_file(".yade.gz")
+    O.save(f)
+    O.run(5, True)
+    straight = [s.waterContent for s in _real()]
+    O.load(f)
+    O.run(5, True)
+    assert [s.waterContent for s in _real()] == straight
+
+
+def test_bad_drying_input_is_refused_with_the_parameter_named():
+    with pytest.raises(Exception, match="diffusivity"):
+        hs.material(diffusivity=-1e-8)
+    with pytest.raises(Exception, match="diffusivityLaw"):
+        hs.material(diffusivityLaw="linear")
+    with pytest.raises(Exception, match="diffusivityTable"):
+        hs.material(
+            diffusivityLaw="table", diffusivityTableWater=[0.5, 0.1], diffusivityTableValue=[1e-9, 1e-9]
+        )
+    with pytest.raises(Exception, match="timeScale"):
+        w.SphMoistureEngine(timeScale=0)
+    with pytest.raises(Exception, match="surfaceLaw"):
+        w.SphMoistureEngine(surfaceLaw="wind")
+    with pytest.raises(Exception, match="evaporationFlux"):
+        w.SphMoistureEngine(evaporationFlux=-1)
+    with pytest.raises(ValueError, match="drying_surface"):
+        _bar(drying="bottom")
+    with pytest.raises(ValueError, match="water_content"):
+        _bar(water=-0.1)
+
+
+def test_a_water_content_outside_the_table_or_a_flux_without_surface_stops_the_run():
+    m, ids = _bar(
+        diffusivityLaw="table", diffusivityTableWater=[0.1, 0.7], diffusivityTableValue=[1e-9, 1e-8]
+    )
+    with pytest.raises(RuntimeError, match="waterContent 0.8.*diffusivityTableWater"):
+        _run(w.SphMoistureEngine(shrinkage=False), 1)
+    O.reset()
+    _bar(drying=None)
+    with pytest.raises(RuntimeError, match="dryingArea"):
+        _run(w.SphMoistureEngine(surfaceLaw="flux", shrinkage=False), 1)
+    O.reset()
+    _bar()
+    O.engines = hs.engines(
+        damping=0.6, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.01), moisture=w.SphMoistureEngine()
+    )
+    with pytest.raises(RuntimeError, match="SphShrinkageEngine"):
+        O.run(1, True)
+    assert not math.isnan(O.time)
