@@ -126,7 +126,13 @@ void SphMoistureEngine::collectPairs() {
         int i = valueOf_[a], j = valueOf_[b];
         int id1 = a, id2 = b;
         if (!oneSided && id2 < id1) std::swap(id1, id2), std::swap(i, j);
-        entries.push_back({id1, id2, {i, j, va * vb * f, oneSided}, va * vb * f * r.squaredNorm() / 6});
+        // A pair of a and the image of m across the wall, in the mirror method, has a
+        // twin: m and the image of a, of the same geometry at the reference positions, and
+        // the two make the flow a <- m and m <- a. They are taken as one pair (a, m) of
+        // half the weight each: exactly conservative even when the current positions keep
+        // one twin within the support and not the other.
+        const Real share = oneSided ? 0.5 : 1.0;
+        entries.push_back({id1, id2, {i, j, share * va * vb * f, false}, share * va * vb * f * r.squaredNorm() / 6});
     }
     // the order of the interaction container is not the same from run to run: sort
     std::sort(entries.begin(), entries.end());

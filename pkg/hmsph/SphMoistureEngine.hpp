@@ -33,7 +33,7 @@ public:
         "(FracturingSphState.waterContent) of the real particles over timeScale x dt of drying time: diffusion "
         "through the particles with the diffusivity law of their material (FracturingSphMat.diffusivityLaw), an SPH "
         "second-derivative form written pair by pair, so that water is conserved to round-off and the error falls as "
-        "dx^2 (doc/physics.md, section 5), in explicit substeps small enough that no new extremum of w appears; and "
+        "dx^2 (doc/physics.md, section 5.6), in explicit substeps small enough that no new extremum of w appears; and "
         "evaporation, surfaceLaw's flux through each particle's dryingArea (the sample's drying surface) and "
         "crackDrying x that through its crackFaceArea (the faces of its pairs cut by full fractures). Pairs cut by a "
         "fracture carry no water; the diffusion uses the reference positions (refPos: small strains). A virtual "
@@ -49,7 +49,7 @@ public:
         v(&SphMoistureEngine::timeScale, "timeScale",
           "Drying time per mechanical time [-], > 0: the drying (hours) is run on a clock timeScale times faster than "
           "the mechanics, which stays quasi-static as long as the shrinkage it drives ramps over many transit times of "
-          "the sample (doc/physics.md, section 5).");
+          "the sample (doc/physics.md, section 5.6).");
         v(&SphMoistureEngine::surfaceLaw, "surfaceLaw",
           "Evaporation at the drying surfaces: 'flux' (evaporationFlux, while w > the material's "
           "residualWaterContent), 'exchange' (transferCoefficient x dryDensity x (w - airWaterContent)) or "

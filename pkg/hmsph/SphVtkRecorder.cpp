@@ -66,7 +66,7 @@ std::string SphVtkRecorder::write() {
          crackActive = intArray("crackActive"), cracked = intArray("cracked");
     auto damage = array("damage", 1), maxDamage = array("maxDamage", 1), opening = array("crackOpening", 1),
          vonMises = array("vonMises", 1), pressure = array("pressure", 1), shrinkage = array("shrinkage", 1),
-         rho = array("rho", 1), radius = array("radius", 1);
+         rho = array("rho", 1), radius = array("radius", 1), water = array("waterContent", 1);
     auto normal = array("crackNormal", 3), lastNormal = array("lastFractureNormal", 3), jump = array("jump", 3),
          velocity = array("velocity", 3), displacement = array("displacement", 3), stress = array("stress", 9);
     for (const shared_ptr<Body>& b : scene->bodies->body) {
@@ -90,6 +90,7 @@ std::string SphVtkRecorder::write() {
         pressure->InsertNextValue(-s.stress.trace() / 3);
         shrinkage->InsertNextValue(s.shrinkage);
         rho->InsertNextValue(s.rho);
+        water->InsertNextValue(s.waterContent);
         radius->InsertNextValue(static_cast<const Sphere&>(*b->shape).radius);
         normal->InsertNextTuple(s.crackNormal.data());
         lastNormal->InsertNextTuple(s.lastFractureNormal.data());
@@ -107,13 +108,13 @@ std::string SphVtkRecorder::write() {
     grid->SetCells(VTK_VERTEX, cells);
     vtkPointData* pd = grid->GetPointData();
     for (vtkDataArray* a :
-         {(vtkDataArray*)id.Get(), (vtkDataArray*)isBoundary.Get(), (vtkDataArray*)fullFractures.Get(),
-          (vtkDataArray*)crackActive.Get(), (vtkDataArray*)cracked.Get(), (vtkDataArray*)damage.Get(),
-          (vtkDataArray*)maxDamage.Get(), (vtkDataArray*)opening.Get(), (vtkDataArray*)vonMises.Get(),
-          (vtkDataArray*)pressure.Get(), (vtkDataArray*)shrinkage.Get(), (vtkDataArray*)rho.Get(),
-          (vtkDataArray*)radius.Get(), (vtkDataArray*)normal.Get(), (vtkDataArray*)lastNormal.Get(),
-          (vtkDataArray*)jump.Get(), (vtkDataArray*)velocity.Get(), (vtkDataArray*)displacement.Get(),
-          (vtkDataArray*)stress.Get()})
+         {(vtkDataArray*)id.Get(),           (vtkDataArray*)isBoundary.Get(), (vtkDataArray*)fullFractures.Get(),
+          (vtkDataArray*)crackActive.Get(),  (vtkDataArray*)cracked.Get(),    (vtkDataArray*)damage.Get(),
+          (vtkDataArray*)maxDamage.Get(),    (vtkDataArray*)opening.Get(),    (vtkDataArray*)vonMises.Get(),
+          (vtkDataArray*)pressure.Get(),     (vtkDataArray*)shrinkage.Get(),  (vtkDataArray*)rho.Get(),
+          (vtkDataArray*)water.Get(),        (vtkDataArray*)radius.Get(),     (vtkDataArray*)normal.Get(),
+          (vtkDataArray*)lastNormal.Get(),   (vtkDataArray*)jump.Get(),       (vtkDataArray*)velocity.Get(),
+          (vtkDataArray*)displacement.Get(), (vtkDataArray*)stress.Get()})
         pd->AddArray(a);
     pd->SetActiveScalars("damage");
 

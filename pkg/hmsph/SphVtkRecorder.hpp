@@ -22,7 +22,7 @@ public:
         "iterPeriod iterations or virtPeriod of time, and keeps <fileName>series.pvd, a time series ParaView opens "
         "directly. Point data: id, boundary, damage, maxDamage, cracked, crackActive, fullFractures, crackNormal, "
         "lastFractureNormal, crackOpening [m], jump [m], stress [Pa] (tensor), vonMises [Pa], pressure [Pa], "
-        "velocity [m/s], displacement [m], shrinkage, rho [kg/m^3], radius [m]. Call write() to write now.")
+        "velocity [m/s], displacement [m], shrinkage, rho [kg/m^3], waterContent [-], radius [m]. Call write() to write now.")
     template <class V>
     static void attributes(V& v) {
         v(&SphVtkRecorder::fileName, "fileName",

@@ -14,7 +14,14 @@ take an imposed volumetric eigenstrain ramped linearly in time from 0 over
 ``uniform`` at ``shrinkage`` for the bar, ``linear`` over height from
 ``top_shrinkage`` at the top layer to ``bottom_shrinkage`` at the bottom layer for the
 disc. The base is fixed by three layers of virtual particles; all other faces are
-free. Local (Cundall) damping in NewtonIntegrator makes the run quasi-static;
+free. With ``drying``, the shrinkage comes from drying instead (:class:`SphMoistureEngine`):
+the particles start at the material's water content, the top evaporates
+``evaporation_flux`` for ``drying_hours``, the water diffuses through the particles with
+``diffusivity``, crack faces dry too (``crack_drying``), and each particle's shrinkage
+eigenstrain follows its water content; the drying clock runs ``drying_hours`` / ``duration``
+times faster than the mechanical one, so that ``duration`` keeps its meaning (the
+mechanical time over which the load is applied). Local (Cundall) damping in
+NewtonIntegrator makes the run quasi-static;
 ``density_scale`` multiplies the density (mass scaling, stated in the summary): dt
 grows by its square root, and so does every simulated time.
 
@@ -91,6 +98,11 @@ _COMMON = {
     "lattice_angle": 0.0,  # degrees, the particle lattice turned about the vertical
     "shrinkage_form": "eigenstrain",  # SphShrinkageEngine.form: 'eigenstrain' or 'stress'
     "crack_threshold": 0.2,  # cracked = maxDamage > threshold or fully fractured
+    "drying": False,  # shrinkage from drying (SphMoistureEngine) instead of the ramp
+    "drying_hours": 4.0,  # h, drying time, mapped onto `duration` of mechanical time
+    "evaporation_flux": 2.3e-5,  # kg/(m^2 s) at the top (2 mm of water a day)
+    "diffusivity": 1e-8,  # m^2/s, moisture diffusivity (constant law)
+    "crack_drying": 1.0,  # evaporation through crack faces, x that of the top
     "progress_period": 5.0,  # wall seconds between progress lines
     "out": None,  # output folder; None: default_out()
 }
@@ -219,6 +231,14 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
     checks.number("lattice_angle", o["lattice_angle"])
     if o["shrinkage_form"] not in SHRINKAGE_FORMS:
         raise ValueError(f"shrinkage_form must be one of {SHRINKAGE_FORMS}, got {o['shrinkage_form']!r}")
+    if not isinstance(o["drying"], bool):
+        raise ValueError(f"drying must be True or False, got {o['drying']!r}")
+    checks.positive("drying_hours", o["drying_hours"], "h")
+    checks.non_negative("evaporation_flux", o["evaporation_flux"], "kg/(m^2 s)")
+    checks.positive("diffusivity", o["diffusivity"], "m^2/s")
+    checks.in_range("crack_drying", o["crack_drying"], 0, 1, high_open=False)
+    if o["drying"] and o["evaporation_flux"] == 0:
+        raise ValueError("evaporation_flux must be positive in a drying run (nothing would dry)")
     for name, minimum in (("threads", 1), ("vtk_every", 0), ("vtk_frames", 0)):
         if o[name] is not None or name == "vtk_frames":
             checks.integer(name, o[name], minimum)
@@ -298,6 +318,10 @@ class Controller:
         self.done = False
         self.applied = 0.0  # ramp fraction the particles carry after this step
         self._set = 0.0  # ramp fraction set for the next step
+        self.applied_shrinkage = 0.0  # drying: the mean eigenstrain the particles carry
+        self._set_shrinkage = 0.0
+        self.first_crack_gwc = None  # drying: mean water content [%] and drying time [h]
+        self.first_crack_hours = None
         self.wall_end = None
         self.end_iter = self.end_time = None
         self.error = None
@@ -305,41 +329,70 @@ class Controller:
     def shrinkage(self) -> float:
         """Volumetric shrinkage imposed so far on the top layer (all of the bar): the
         ramp's value the stress engine applied in this step, i.e. the one the shrinkage
-        engine (after it in the engine list) set in the previous step."""
+        engine (after it in the engine list) set in the previous step. In a drying run:
+        the mean eigenstrain of the real particles, from their mean water content."""
+        if self.run.setup.opts["drying"]:
+            return self.applied_shrinkage
         return self.applied * self.run.setup.shrinkage_top
+
+    def _loading(self):
+        """(fraction of the loading done, mean eigenstrain set for the next step)."""
+        e = self.run.shrink
+        if not self.run.setup.opts["drying"]:
+            return float(e.progress), 0.0
+        m = self.run.material
+        w = max(e.meanWaterContent, m.shrinkageLimit)
+        hours = e.dryingTime / 3600.0
+        mean = m.shrinkageCoefficient * (w - m.referenceWaterContent)
+        return hours / self.run.setup.opts["drying_hours"], mean
+
+    def drying_text(self) -> str:
+        if not self.run.setup.opts["drying"]:
+            return ""
+        e = self.run.shrink
+        return f"  GWC {100 * e.meanWaterContent:6.2f} %  drying {e.dryingTime / 3600:6.2f} h"
 
     def line(self) -> str:
         O, st, s = self.O, self.run.stress, self.run.setup
         t = O.time - self.t0
         wall = self.clock.wall_s()
         eta = eta_s(wall, t / s.t_end if s.t_end > 0 else 1.0)
+        target = "" if s.opts["drying"] else f"/{s.shrinkage_top:+.4f}"
         return (
             f"iter {O.iter:7d}  t {t:.4f}/{s.t_end:.4g} s  shrinkage {self.shrinkage():+.5f}"
-            f"/{s.shrinkage_top:+.4f}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
-            f"full fractures {st.nFullyFractured:6d}  wall {wall:7.1f} s  ETA {eta:6.1f} s"
+            f"{target}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
+            f"full fractures {st.nFullyFractured:6d}{self.drying_text()}  "
+            f"wall {wall:7.1f} s  ETA {eta:6.1f} s"
         )
 
     def record(self):
         O, st = self.O, self.run.stress
-        self.history.append(
-            [
-                float(O.time - self.t0),
-                float(self.shrinkage()),
-                int(st.nCracked),
-                int(st.nActiveCracks),
-                int(st.nFullyFractured),
-                float(st.maxDamage),
-            ]
-        )
+        row = [
+            float(O.time - self.t0),
+            float(self.shrinkage()),
+            int(st.nCracked),
+            int(st.nActiveCracks),
+            int(st.nFullyFractured),
+            float(st.maxDamage),
+        ]
+        if self.run.setup.opts["drying"]:
+            e = self.run.shrink
+            row += [float(100 * e.meanWaterContent), float(e.dryingTime / 3600)]
+        self.history.append(row)
 
     def __call__(self):
         if self.done:
             return
         O, st, s = self.O, self.run.stress, self.run.setup
         t = O.time - self.t0
-        self.applied, self._set = self._set, float(self.run.shrink.progress)
+        fraction, mean = self._loading()
+        self.applied, self._set = self._set, fraction
+        self.applied_shrinkage, self._set_shrinkage = self._set_shrinkage, mean
         if self.first_crack is None and st.nCracked > 0:
             self.first_crack, self.first_crack_time = self.shrinkage(), t
+            if s.opts["drying"]:
+                self.first_crack_gwc = float(100 * self.run.shrink.meanWaterContent)
+                self.first_crack_hours = float(self.run.shrink.dryingTime / 3600)
         if self.first_full is None and st.nFullyFractured > 0:
             self.first_full = self.shrinkage()
         if t >= self.next_record:
@@ -376,10 +429,11 @@ class Run:
     setup: Setup
     ids: list
     stress: object
-    shrink: object
+    shrink: object  # the SphShrinkageEngine, or the SphMoistureEngine of a drying run
     recorder: object
     stepper: object
     controller: Controller | None = None
+    material: object = None  # the FracturingSphMat of the real particles
     threads: int = 1
     build_time_s: float = 0.0
     summary: dict | None = None
@@ -406,9 +460,31 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     o = setup.opts
     t0 = time.time()
     O.reset()
-    mat = hs.material(setup.material)
-    ids = hs.add_sample(setup.sample, mat, strength=setup.strength)
-    if setup.kind == "bar":
+    drying = o["drying"]
+    moist = {}
+    if drying:
+        # the solids and the water of the real clay: mass scaling changes neither
+        w0 = float(o["gwc"]) / 100.0
+        rho_d = setup.base_material.density / (1.0 + w0)
+        moist = {
+            "diffusivity": float(o["diffusivity"]),
+            "referenceWaterContent": w0,
+            "dryDensity": rho_d,
+            "shrinkageCoefficient": rho_d / 1000,
+        }
+    mat = hs.material(setup.material, **moist)
+    ids = hs.add_sample(setup.sample, mat, strength=setup.strength, drying_surface="top" if drying else None)
+    moisture = None
+    if drying:
+        moisture = w.SphMoistureEngine(
+            surfaceLaw="flux",
+            evaporationFlux=float(o["evaporation_flux"]),
+            crackDrying=float(o["crack_drying"]),
+            timeScale=3600.0 * o["drying_hours"] / o["duration"],
+            label="sphMoisture",
+        )
+        shrink = None
+    elif setup.kind == "bar":
         shrink = w.SphShrinkageEngine(
             mode="uniform",
             form=o["shrinkage_form"],
@@ -433,7 +509,11 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     recorder = w.SphVtkRecorder(fileName=str(out / "sph-"), iterPeriod=setup.vtk_every, label="sphVtk")
     runner = w.PyRunner(iterPeriod=1, label="sphRunControl")
     O.engines = hs.engines(
-        damping=o["damping"], shrinkage=shrink, courant=o["courant"], extra=[recorder, runner]
+        damping=o["damping"],
+        shrinkage=shrink,
+        courant=o["courant"],
+        extra=[recorder, runner],
+        moisture=moisture,
     )
     available = int(O.numThreads)
     threads = available if o["threads"] is None else min(int(o["threads"]), available)
@@ -451,11 +531,12 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
         setup=setup,
         ids=list(ids),
         stress=by_label["sphStress"],
-        shrink=shrink,
+        shrink=moisture if drying else shrink,
         recorder=recorder,
         stepper=by_label["sphTimeStepper"],
         threads=threads,
         build_time_s=time.time() - t0,
+        material=mat,
     )
     r.plugin = _plugin_info()  # read now: the library YADE loaded at start-up
     r.controller = Controller(r, progress, o["progress_period"], background)
@@ -662,7 +743,38 @@ def summary(r: Run, measures: dict, fields: dict) -> dict:
             "sph": _sph_details(r, fields),
         }
     )
+    if s.opts["drying"]:
+        out["drying"] = _drying_details(r, fields)
     return out
+
+
+def _drying_details(r: Run, fields: dict) -> dict:
+    """The summary's ``drying`` entry: the water content and drying time at the first
+    crack, at the end, the water evaporated, and the drying clock."""
+    e, c, m = r.shrink, r.controller, r.material
+    wc = np.asarray(fields["waterContent"])
+    z = np.asarray(fields["refPos"])[:, 2]
+    top = z > z.max() - 0.5 * r.setup.sample.spacing
+    bottom = z < z.min() + 0.5 * r.setup.sample.spacing
+    return {
+        "first_crack_gwc_pct": c.first_crack_gwc,
+        "first_crack_drying_time_h": c.first_crack_hours,
+        "final_mean_gwc_pct": float(100 * e.meanWaterContent),
+        "final_top_gwc_pct": float(100 * wc[top].mean()),
+        "final_bottom_gwc_pct": float(100 * wc[bottom].mean()),
+        "drying_time_h": float(e.dryingTime / 3600),
+        "evaporated_kg": float(e.evaporated),
+        "drying_surface_m2": float(e.surfaceArea),
+        "crack_face_area_m2": float(e.crackArea),
+        "time_scale": float(e.timeScale),
+        "evaporation_flux_kg_m2_s": float(e.evaporationFlux),
+        "diffusivity_m2_s": float(m.diffusivity),
+        "shrinkage_law": {
+            "coefficient": float(m.shrinkageCoefficient),
+            "limit": float(m.shrinkageLimit),
+            "reference_water_content": float(m.referenceWaterContent),
+        },
+    }
 
 
 def _parameters(r: Run) -> dict:
@@ -722,7 +834,8 @@ def _sph_details(r: Run, fields: dict) -> dict:
         "first_full_fracture_shrinkage": c.first_full,
         "dt_last_s": float(O.dt),
         "build_time_s": r.build_time_s,
-        "history_columns": ["t_s", "shrinkage", "cracked", "active", "fully_fractured", "max_damage"],
+        "history_columns": ["t_s", "shrinkage", "cracked", "active", "fully_fractured", "max_damage"]
+        + (["mean_gwc_pct", "drying_time_h"] if r.setup.opts["drying"] else []),
         "history": c.history,
         "timings_s": r.timings,
         "plugin": r.plugin,
@@ -959,6 +1072,38 @@ def argument_parser(kind: str, defaults: dict | None = None) -> argparse.Argumen
         default=d["crack_threshold"],
         help="a particle is cracked in the maps if maxDamage > this or it fractured fully "
         "(default %(default)g)",
+    )
+    a(
+        "--drying",
+        action="store_true",
+        default=d["drying"],
+        help="shrinkage from drying: the top evaporates, the water diffuses, each particle shrinks with "
+        "its water content (instead of the imposed ramp)",
+    )
+    a(
+        "--drying-hours",
+        type=float,
+        default=d["drying_hours"],
+        help="drying time of a --drying run [h], run in --duration of mechanical time (default %(default)g)",
+    )
+    a(
+        "--evaporation-flux",
+        type=float,
+        default=d["evaporation_flux"],
+        help="evaporation at the top of a --drying run [kg/(m^2 s)] "
+        "(default %(default)g, 2 mm of water a day)",
+    )
+    a(
+        "--diffusivity",
+        type=float,
+        default=d["diffusivity"],
+        help="moisture diffusivity of a --drying run [m^2/s] (default %(default)g)",
+    )
+    a(
+        "--crack-drying",
+        type=float,
+        default=d["crack_drying"],
+        help="evaporation through crack faces over that through the top, in [0, 1] (default %(default)g)",
     )
     a(
         "--progress-period",

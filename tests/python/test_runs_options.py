@@ -65,6 +65,12 @@ def test_default_disc_setup():
         ("bar", {"correlation_length": -0.001}, "correlation_length"),
         ("bar", {"seed": -1}, "seed"),
         ("bar", {"lattice_angle": float("nan")}, "lattice_angle"),
+        ("bar", {"drying": "yes"}, "drying"),
+        ("bar", {"drying_hours": 0.0}, "drying_hours"),
+        ("bar", {"evaporation_flux": -1e-5}, "evaporation_flux"),
+        ("bar", {"drying": True, "evaporation_flux": 0.0}, "evaporation_flux"),
+        ("disc", {"diffusivity": -1e-8}, "diffusivity"),
+        ("bar", {"crack_drying": 1.5}, "crack_drying"),
         ("cube", {}, "kind"),
     ],
 )

@@ -135,6 +135,37 @@ def test_tiny_bar_end_to_end(tmp_path):
     assert summ["sph"]["cracked_particles_any_damage"] > 0
 
 
+def test_tiny_bar_dried_from_the_top(tmp_path):
+    """--drying: the water leaves through the top at the flux asked for, the top ends drier
+    than the bottom, the shrinkage follows the water content, and the summary, the fields
+    and the VTK frames carry the water content."""
+    out = tmp_path / "dry"
+    opts = dict(TINY_BAR, out=str(out), threads=1, drying=True, drying_hours=2.0, crack_drying=0.0)
+    summ = runs.run("bar", opts, progress=None)
+    check_schema(summ)
+    d = summ["drying"]
+    assert d["drying_time_h"] == pytest.approx(2.0, rel=0.02)
+    area = 0.024 * 0.008
+    assert d["drying_surface_m2"] == pytest.approx(area, rel=1e-9)
+    # no crack faces dry (crack_drying 0): flux x top area x drying time
+    assert d["evaporated_kg"] == pytest.approx(2.3e-5 * area * d["drying_time_h"] * 3600, rel=1e-6)
+    solids = summ["particles"] * d["shrinkage_law"]["coefficient"] * 1000 * 0.002**3
+    assert d["final_mean_gwc_pct"] == pytest.approx(80 - 100 * d["evaporated_kg"] / solids, rel=1e-9)
+    assert d["final_top_gwc_pct"] < d["final_mean_gwc_pct"] < d["final_bottom_gwc_pct"] < 80
+    assert summ["final_shrinkage"] == pytest.approx(
+        d["shrinkage_law"]["coefficient"] * (d["final_mean_gwc_pct"] - 80) / 100, rel=0.01
+    )
+    if summ["first_crack_shrinkage"] is not None:
+        assert 80 > d["first_crack_gwc_pct"] > d["final_mean_gwc_pct"]
+        assert 0 < d["first_crack_drying_time_h"] < 2.0
+    assert summ["sph"]["history_columns"][-2:] == ["mean_gwc_pct", "drying_time_h"]
+    f = np.load(out / "fields.npz")
+    assert f["waterContent"].shape == (summ["particles"],)
+    assert 100 * f["waterContent"].mean() == pytest.approx(d["final_mean_gwc_pct"], rel=1e-9)
+    frames = sorted(out.glob("sph-*.vtu"))
+    assert "waterContent" in frames[-1].read_text()
+
+
 def test_the_same_seed_gives_the_same_run_and_another_seed_another(tmp_path):
     """The strength field (the runs' default: Weibull, CoV 0.1, 4 mm) drawn from the seed:
     two runs with seed 1 end bit for bit alike, one with seed 2 does not; the field has
