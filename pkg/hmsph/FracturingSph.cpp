@@ -87,6 +87,10 @@ void FracturingSphMat::postLoad() {
                                {"shrinkageLimit", shrinkageLimit}})
         requireNonNegative(c, name, value);
     requireNonNegative(c, "shrinkageCoefficient", shrinkageCoefficient);
+    for (auto [name, value] : {std::pair<const char*, Real>{"youngWaterExponent", youngWaterExponent},
+                               {"strengthWaterExponent", strengthWaterExponent},
+                               {"fractureEnergyWaterExponent", fractureEnergyWaterExponent}})
+        if (!std::isfinite(value) || std::abs(value) > 100) invalid(c, name, "finite, of magnitude <= 100", value);
     try {
         diffusivityModel().validate();
     } catch (const std::invalid_argument& e) {
@@ -112,6 +116,25 @@ hmsph::DiffusivityLaw FracturingSphMat::diffusivityModel() const {
     law.water.assign(diffusivityTableWater.begin(), diffusivityTableWater.end());
     law.table.assign(diffusivityTableValue.begin(), diffusivityTableValue.end());
     return law;
+}
+
+hmsph::MaterialParameters FracturingSphMat::parametersAtStep(long step) const {
+    hmsph::MaterialParameters p = parameters();
+    if (step == 0) return p;
+    const Real dw = step * kWaterContentStep;
+    const Real fs = std::exp(strengthWaterExponent * dw), fg = std::exp(fractureEnergyWaterExponent * dw);
+    p.young_modulus *= std::exp(youngWaterExponent * dw);
+    p.tensile_strength *= fs;
+    p.cohesion *= fs;
+    p.fracture_energy_I *= fg;
+    p.fracture_energy_II *= fg;
+    return p;
+}
+
+Real FracturingSphMat::youngAt(Real w) const {
+    if (!waterDependence) return young;
+    const long step = waterStep(w);
+    return step == 0 ? young : young * std::exp(youngWaterExponent * step * kWaterContentStep);
 }
 
 hmsph::ShrinkageLaw FracturingSphMat::shrinkageModel() const {
@@ -154,6 +177,13 @@ void FracturingSphState::postLoad() {
     requirePositive("FracturingSphState", "strengthFactor", strengthFactor);
     requireNonNegative("FracturingSphState", "waterContent", waterContent);
     requireNonNegative("FracturingSphState", "dryingArea", dryingArea);
+    if (smoothMirror()) {
+        const Matrix3r r = mirrorReflection;
+        if (!r.allFinite() || (r - r.transpose()).norm() > 1e-9 || (r * r - Matrix3r::Identity()).norm() > 1e-9)
+            throw std::invalid_argument(
+                "FracturingSphState.mirrorReflection must be zero (a rough wall) or a reflection, symmetric with R R = I "
+                "(a smooth wall)");
+    }
 }
 
 bool FracturingSphState::isSevered(int otherId) const {

@@ -101,10 +101,17 @@ public:
     Real diffusivity = 1e-8;                                        // D at referenceWaterContent [m^2/s]
     Real diffusivityExponent = 0;                                   // d ln D / dw, exponential law [-]
     std::vector<Real> diffusivityTableWater, diffusivityTableValue; // table law [-], [m^2/s]
-    Real referenceWaterContent = 0.8; // w of the material's properties, zero shrinkage [-]
-    Real residualWaterContent = 0.05; // evaporation stops here [-]
-    Real shrinkageCoefficient = 0;    // volumetric strain per unit w [-]; constructor: rho_d / rho_w
-    Real shrinkageLimit = 0.2;        // no shrinkage below [-]
+    Real referenceWaterContent = 0.8;          // w of the material's properties, zero shrinkage [-]
+    Real residualWaterContent = 0.05;          // evaporation stops here [-]
+    Real shrinkageCoefficient = 0;             // volumetric strain per unit w [-]; constructor: rho_d / rho_w
+    Real shrinkageLimit = 0.2;                 // no shrinkage below [-]
+    bool waterDependence = false;              // E, strengths, energies follow the water content
+    Real youngWaterExponent = -10.29;          // d ln E / dw [-] (Werribee clay)
+    Real strengthWaterExponent = -11.1;        // d ln sigma_t / dw = d ln C / dw [-]
+    Real fractureEnergyWaterExponent = -14.69; // d ln G_I / dw = d ln G_II / dw [-]
+    // The properties change in steps of this water content (0.01 % GWC), counted from
+    // referenceWaterContent, where they are exactly the material's.
+    static constexpr Real kWaterContentStep = 1e-4;
 
     FracturingSphMat();
     HMSPH_CLASS(FracturingSphMat, FrictMat,
@@ -192,6 +199,22 @@ public:
         v(&FracturingSphMat::shrinkageLimit, "shrinkageLimit",
           "Shrinkage limit w_SL [-]: below it the clay loses water without shrinking (air enters the pores). Default "
           "0.2, a choice made here (no measured value for Werribee clay).");
+        v(&FracturingSphMat::waterDependence, "waterDependence",
+          "Whether a particle's Young's modulus, strengths (tensileStrength, cohesion) and fracture energies follow its "
+          "water content w (FracturingSphState.waterContent): each is the material's value at referenceWaterContent "
+          "w0 times exp(k (w - w0)), k its exponent (youngWaterExponent, strengthWaterExponent, "
+          "fractureEnergyWaterExponent), in steps of 1e-4 of w. Poisson's ratio, the friction angle, the density, the "
+          "pair constants (sound speed of the artificial viscosity, hourglass stiffness) and the time step's "
+          "reference stay the material's, but SphTimeStepper uses each particle's modulus.");
+        v(&FracturingSphMat::youngWaterExponent, "youngWaterExponent",
+          "d ln E / dw [-], per unit water content (waterDependence). Default -10.29: Werribee clay, E = 1256 "
+          "exp(-0.1029 GWC) MPa (Tran et al. 2020).");
+        v(&FracturingSphMat::strengthWaterExponent, "strengthWaterExponent",
+          "d ln sigma_t / dw, also that of the cohesion [-] (waterDependence). Default -11.1: Werribee clay, "
+          "sigma_t = 5331.9 exp(-0.111 GWC) kPa.");
+        v(&FracturingSphMat::fractureEnergyWaterExponent, "fractureEnergyWaterExponent",
+          "d ln G_I / dw, also that of G_II [-] (waterDependence). Default -14.69: Werribee clay, G_I = 3063 "
+          "exp(-0.1469 GWC) N/m.");
     }
     void postLoad();
     shared_ptr<State> newAssocState() const override;
@@ -203,6 +226,11 @@ public:
     Real pWaveSpeed() const;                        // sqrt((K + 4G/3)/rho) [m/s]
     hmsph::DiffusivityLaw diffusivityModel() const; // D(w) of the physics core
     hmsph::ShrinkageLaw shrinkageModel() const;     // its shrinkage law
+    // waterDependence: the step of water content w lies in, and the parameters there
+    // (parameters() exactly at step 0).
+    long waterStep(Real w) const { return std::lround((w - referenceWaterContent) / kWaterContentStep); }
+    hmsph::MaterialParameters parametersAtStep(long step) const;
+    Real youngAt(Real w) const; // E of a particle at w (the material's without waterDependence)
 };
 
 class FracturingSphState : public State {
@@ -218,6 +246,7 @@ public:
     Real finalShrinkage = 0;                      // this particle's final shrinkage (per-particle mode)
     bool isBoundary = false;                      // virtual boundary particle
     int mirror = -1;                              // real particle whose stress a virtual one takes
+    Matrix3r mirrorReflection = Matrix3r::Zero(); // zero: a rough wall; else the reflection of a smooth one
     Real strengthFactor = 1;                      // this particle's strengths over the material's
     bool crackActive = false;
     Vector3r crackNormal = Vector3r::UnitX();
@@ -278,6 +307,12 @@ public:
           "velocity (so the velocity is v on the wall plane: no slip, no penetration). It integrates no strain of its "
           "own. Without a mirror it keeps its stress as set (zero by default: a traction-free wall) and its own "
           "velocity. hmsph.scene.add_sample sets it for the base; hmsph.scene.mirror_across() for any plane.");
+        v(&FracturingSphState::mirrorReflection, "mirrorReflection",
+          "Zero (the default): the wall of a virtual particle with a mirror is rigid and rough (see mirror). A "
+          "reflection R (symmetric, orthogonal: I - 2 n n^T for a wall of normal n, the product of two for the corner "
+          "of two walls): the wall is smooth, a plane of symmetry. The virtual particle then moves as v + R (v_mirror - "
+          "v) and takes the stress R sigma_mirror R: the normal velocity is zero on the wall, the tangential one free, "
+          "as on the symmetry plane of a wider sample. hmsph.scene.mirror_across(..., smooth=True) sets it.");
         v(&FracturingSphState::crackActive, "crackActive", "Whether the particle holds an embedded crack.");
         v(&FracturingSphState::crackNormal, "crackNormal", "Unit normal n of the crack (global frame).");
         v(&FracturingSphState::crackTangent1, "crackTangent1", "First in-plane unit vector s1 of the crack frame.");
@@ -332,6 +367,7 @@ public:
     hmsph::ParticleState particleState() const;
     void setParticleState(const hmsph::ParticleState& s);
     Real volume() const { return rho > 0 ? mass / rho : 0; }
+    bool smoothMirror() const { return mirrorReflection.cwiseAbs().maxCoeff() > 0; }
     Real crackOpening() const { return crackActive ? jump[0] : 0; }
     // Traction sigma n of the current crack, in its frame (t_n, t_s1, t_s2) [Pa].
     Vector3r crackTraction() const;

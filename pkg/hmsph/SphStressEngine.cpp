@@ -274,6 +274,30 @@ void SphStressEngine::buildModels() {
                                      p.material->label + "') is invalid: " + e.what());
         }
     }
+    // Each particle's model: its material's, or with waterDependence that of the step of
+    // water content it is at (made once per step and material, serially, before the
+    // parallel update reads them).
+    wetModels_.clear();
+    modelOf_.resize(particles_.size());
+    for (size_t k = 0; k < particles_.size(); ++k) {
+        const Particle& p = particles_[k];
+        const long step = p.material->waterDependence ? p.material->waterStep(p.state->waterContent) : 0;
+        if (step == 0) {
+            modelOf_[k] = models_[p.material].get();
+            continue;
+        }
+        auto& model = wetModels_[{p.material, step}];
+        if (!model) {
+            try {
+                model = std::make_shared<const hmsph::FracturingModel>(p.material->parametersAtStep(step));
+            } catch (const std::invalid_argument& e) {
+                throw std::runtime_error(
+                    "SphStressEngine: body #" + std::to_string(p.body->id) + " at FracturingSphState.waterContent " +
+                    std::to_string(p.state->waterContent) + " has invalid properties: " + e.what());
+            }
+        }
+        modelOf_[k] = model.get();
+    }
 }
 
 namespace {
@@ -352,8 +376,13 @@ void SphStressEngine::copyKinematics(int threads) {
         // real particle it mirrors: 2 v_wall - v_mirror, so that the velocity field is
         // v_wall on the wall itself (no slip, no penetration) instead of at the virtual
         // particle's centre, half a spacing to a few spacings inside the wall.
-        if (s.isBoundary && s.mirror >= 0)
-            kinematics_[k].vel = 2 * s.vel - particles_[particleOf_[s.mirror]].state->vel;
+        // A smooth wall (a plane of symmetry, mirrorReflection R set) reflects it instead:
+        // v_wall + R (v_mirror - v_wall), so that only the normal velocity is zero there.
+        if (s.isBoundary && s.mirror >= 0) {
+            const Vector3r& vm = particles_[particleOf_[s.mirror]].state->vel;
+            kinematics_[k].vel =
+                s.smoothMirror() ? Vector3r(s.vel + s.mirrorReflection * (vm - s.vel)) : Vector3r(2 * s.vel - vm);
+        }
     }
 }
 
@@ -449,15 +478,15 @@ void SphStressEngine::updateBoundaryParticle(const Particle& p) const {
     if (s.mirror < 0) return;
     const int k = s.mirror < long(particleOf_.size()) ? particleOf_[s.mirror] : -1;
     if (k < 0) return; // checked in collectParticles
-    s.stress = particles_[k].state->stress;
+    const Matrix3r& sm = particles_[k].state->stress;
+    s.stress = s.smoothMirror() ? Matrix3r(s.mirrorReflection * sm * s.mirrorReflection) : sm;
 }
 
 // A real particle: shrinkage, stress and crack through the physics core, crack energy,
 // counters. Returns the core's result.
-hmsph::UpdateResult SphStressEngine::updateRealParticle(const Particle& p, const Matrix3r& rateDt,
-                                                        const Matrix3r& spinDt) const {
+hmsph::UpdateResult SphStressEngine::updateRealParticle(const Particle& p, const hmsph::FracturingModel& model,
+                                                        const Matrix3r& rateDt, const Matrix3r& spinDt) const {
     FracturingSphState& s = *p.state;
-    const hmsph::FracturingModel& model = *models_.find(p.material)->second;
     const Real dShrink = s.shrinkageTarget - s.shrinkage;
     s.shrinkage = s.shrinkageTarget;
     const Vector3r t0 = s.crackTraction(), u0 = s.crackActive ? Vector3r(s.jump) : Vector3r(Vector3r::Zero());
@@ -496,7 +525,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
         const Matrix3r spin = hmsph::skw(s.velGrad);
         s.rho *= std::exp(-rate.trace() * dt); // continuity, exact for a constant rate
         {
-            const hmsph::UpdateResult r = updateRealParticle(p, rate * dt, spin * dt);
+            const hmsph::UpdateResult r = updateRealParticle(p, *modelOf_[k], rate * dt, spin * dt);
             if (!r.converged) ++failures;
             if (r.crack_initiated) ++initiations;
             if (r.fully_fractured) {

@@ -144,6 +144,10 @@ private:
     bool virtualParticlesMoved() const;
     void findVirtualPairs();
     std::map<const FracturingSphMat*, std::shared_ptr<const hmsph::FracturingModel>> models_;
+    // Materials with waterDependence: a model per water-content step in use, and each
+    // particle's model (particles_ order).
+    std::map<std::pair<const FracturingSphMat*, long>, std::shared_ptr<const hmsph::FracturingModel>> wetModels_;
+    std::vector<const hmsph::FracturingModel*> modelOf_;
 
     // Particles whose kernel support is cut use the second-order correction, R = rows_[k]
     // (valid where quadratic_[k]); a cut support is h |sum_j V_j grad W_ij| > kCutSupport.
@@ -166,7 +170,8 @@ private:
     StepCounts updateParticles(int threads);
     void updateBoundaryParticle(const Particle& p) const;
     void updateArtificialStress(const Particle& p) const;
-    hmsph::UpdateResult updateRealParticle(const Particle& p, const Matrix3r& rateDt, const Matrix3r& spinDt) const;
+    hmsph::UpdateResult updateRealParticle(const Particle& p, const hmsph::FracturingModel& model,
+                                           const Matrix3r& rateDt, const Matrix3r& spinDt) const;
     long fractureParticles();
     long fractureParticle(long k);
     long cutPairsAcrossPlane(long k, const Vector3r& normal);

@@ -26,13 +26,14 @@ Real SphTimeStepper::stableDt() const {
         if (!b || !b->shape || b->shape->getClassIndex() != shapeIndex) continue;
         if (!b->material || b->material->getClassIndex() != materialIndex) continue;
         const auto& m = static_cast<const FracturingSphMat&>(*b->material);
-        Real rho = m.density;
+        Real rho = m.density, young = m.young;
         if (b->state && b->state->getClassIndex() == stateIndex) {
             const auto& s = static_cast<const FracturingSphState&>(*b->state);
             if (s.rho > 0) rho = s.rho;
             if (!s.isBoundary) vmax = std::max(vmax, s.vel.norm());
+            if (!s.isBoundary) young = m.youngAt(s.waterContent); // a drier particle is stiffer
         }
-        items.push_back({static_cast<const SphParticle&>(*b->shape).smoothingLength, m.young, m.poisson, rho});
+        items.push_back({static_cast<const SphParticle&>(*b->shape).smoothingLength, young, m.poisson, rho});
     }
     Real dt = 0;
     for (const Item& it : items) {

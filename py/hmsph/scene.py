@@ -187,11 +187,13 @@ def _per_particle(name, values, virt, fill):
     return values
 
 
-def mirror_across(virtual_ids, real_ids, point, normal, spacing):
+def mirror_across(virtual_ids, real_ids, point, normal, spacing, smooth=False):
     """Makes each virtual particle of ``virtual_ids`` mirror (FracturingSphState.mirror)
     the particle of ``real_ids`` at its reflection in the plane through ``point`` with
     normal ``normal`` (within 0.75 ``spacing``; :func:`hmsph.samples.mirror_indices`), for
-    walls other than a sample's base (a clamp, a grip). Returns how many got a mirror."""
+    walls other than a sample's base (a clamp, a grip, a mould). smooth: the wall is a
+    smooth plane of symmetry (FracturingSphState.mirrorReflection = I - 2 n n^T) instead of
+    a rough one. Returns how many got a mirror."""
     from hmsph.samples import mirror_indices
 
     O, w = _yade()
@@ -200,9 +202,14 @@ def mirror_across(virtual_ids, real_ids, point, normal, spacing):
     virt = np.zeros(len(ids), dtype=bool)
     virt[: len(virtual_ids)] = True
     found = 0
+    n = np.asarray(normal, dtype=float)
+    n = n / np.linalg.norm(n)
+    reflection = np.eye(3) - 2.0 * np.outer(n, n)
     for k, m in enumerate(mirror_indices(pos, virt, point, normal, spacing)):
         if m >= 0:
             O.bodies[ids[k]].state.mirror = ids[m]
+            if smooth:
+                O.bodies[ids[k]].state.mirrorReflection = [list(row) for row in reflection]
             found += 1
     return found
 

@@ -241,3 +241,36 @@ def test_particles_are_coloured_by_damage_or_a_field_in_the_3d_view():
         b.shape.color = (1, 1, 1)
     O.step()
     assert all(tuple(b.shape.color) == (1, 1, 1) for b in O.bodies)
+
+
+def test_a_smooth_wall_lets_the_soil_slide_along_it_and_reflects_the_stress():
+    """Virtual particles with mirrorReflection: a layer sliding along a smooth wall at a
+    uniform velocity has no velocity gradient next to it (a rough wall shears it), and
+    each wall particle takes the reflected stress R sigma R of its mirror."""
+    dx = 0.002
+    grads = {}
+    for smooth in (False, True):
+        O.reset()
+        mat = hs.material()
+        ids = block(7, 4, 4, dx, mat, boundary=lambda i, j, k: i < 3)
+        virtual = [b for (i, j, k), b in ids.items() if i < 3]
+        real = [b for (i, j, k), b in ids.items() if i >= 3]
+        assert hs.mirror_across(virtual, real, (3 * dx, 0, 0), (1, 0, 0), dx, smooth=smooth) == len(virtual)
+        for b in real:
+            O.bodies[b].state.vel = (0.0, 0.0, 0.01)  # sliding up the wall
+            O.bodies[b].state.stress = ((1.0, 0.0, 3.0), (0.0, 2.0, 0.0), (3.0, 0.0, 5.0))
+        O.engines = hs.engines(damping=0.0)
+        O.dt = 1e-7
+        O.engines = [e for e in O.engines if not isinstance(e, w.SphTimeStepper)]
+        O.step()  # the stress engine reads the velocities before Newton moves anything
+        near = [b for (i, j, k), b in ids.items() if i == 3 and 0 < j < 3 and 0 < k < 3]
+        grads[smooth] = max(abs(O.bodies[b].state.velGrad[2, 0]) for b in near)
+        s = O.bodies[ids[(2, 1, 1)]].state
+        m = O.bodies[s.mirror].state.stress
+        flip = -1.0 if smooth else 1.0
+        assert s.stress[0, 2] == pytest.approx(flip * m[0, 2], rel=1e-12)
+        assert s.stress[0, 0] == pytest.approx(m[0, 0], rel=1e-12)
+    assert grads[True] < 1e-9 * grads[False]
+    assert grads[False] > 1.0  # the rough wall shears the layer next to it (0.01 m/s over a spacing)
+    with pytest.raises(Exception, match="mirrorReflection"):
+        w.FracturingSphState(mirrorReflection=((2, 0, 0), (0, 1, 0), (0, 0, 1)))

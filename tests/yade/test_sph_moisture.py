@@ -239,3 +239,103 @@ def test_a_water_content_outside_the_table_or_a_flux_without_surface_stops_the_r
     with pytest.raises(RuntimeError, match="SphShrinkageEngine"):
         O.run(1, True)
     assert not math.isnan(O.time)
+
+
+def _mould(n, nz, dx, mat):
+    """n x n x nz real particles in a rigid mould, rough at its base, smooth at its sides:
+    three layers of virtual particles under them and on their four sides, each mirroring
+    the real particle at its reflection across the walls it lies beyond (both, in a corner
+    column). The smooth sides are planes of symmetry: the layer is as a part of a wide
+    one. Returns (real ids, top ids)."""
+    from sph_cases import block
+
+    g = 3
+    inside = lambda c: g <= c < n + g  # noqa: E731
+    ids = block(
+        n + 2 * g,
+        n + 2 * g,
+        nz + g,
+        dx,
+        mat,
+        boundary=lambda i, j, k: not (inside(i) and inside(j) and k >= g),
+        origin=(-g * dx, -g * dx, -g * dx),
+    )
+
+    def reflect(c, top):
+        return 2 * g - 1 - c if c < g else (2 * top - 1 - c if c >= top else c)
+
+    for (i, j, k), b in ids.items():
+        if not (inside(i) and inside(j) and k >= g):
+            s = O.bodies[b].state
+            s.mirror = ids[(reflect(i, n + g), reflect(j, n + g), reflect(k, nz + g + 99))]
+            if k >= g:  # the sides are smooth: planes of symmetry, as in a wider layer
+                flip = [1.0 if inside(i) else -1.0, 1.0 if inside(j) else -1.0, 1.0]
+                s.mirrorReflection = np.diag(flip).tolist()
+    real = [b for (i, j, k), b in ids.items() if inside(i) and inside(j) and k >= g]
+    top = [b for (i, j, k), b in ids.items() if inside(i) and inside(j) and k == nz + g - 1]
+    return real, top
+
+
+def test_a_restrained_layer_dried_from_the_top_first_cracks_at_the_top_at_the_restrained_strain():
+    """A layer in a rigid, rough mould, dried from the top: the top layer shrinks most and
+    cracks first, when its shrinkage eigenstrain reaches the restrained-layer value
+    -3 sigma_t (1 - nu) / E of its own water content (waterDependence: E and sigma_t
+    follow w), within 10 %."""
+    dx = 0.002
+    mat = hs.material(waterDependence=True)
+    real, top = _mould(8, 4, dx, mat)
+    for i in top:
+        O.bodies[i].state.dryingArea = dx * dx
+    engine = w.SphMoistureEngine(evaporationFlux=2.3e-5, timeScale=5000.0)
+    # stop after the step in which the first particle cracks
+    stop = w.PyRunner(
+        iterPeriod=1, command="O.stopAtIter = O.iter + 1 if sphStress.nCracked > 0 else O.stopAtIter"
+    )
+    O.engines = hs.engines(damping=0.6, moisture=engine, extra=[stop])
+    O.run(6000, True)
+    first = [i for i in real if O.bodies[i].state.maxDamage > 0]
+    assert first, "the layer never cracked"
+    assert set(first) <= set(top)  # the top cracks first
+    z_layers = sorted({round(O.bodies[i].state.refPos[2], 6) for i in real})
+    assert len(z_layers) == 4
+    for i in first:
+        s = O.bodies[i].state
+        dw = s.waterContent - mat.referenceWaterContent
+        young = mat.young * math.exp(mat.youngWaterExponent * dw)
+        sigma_t = mat.tensileStrength * math.exp(mat.strengthWaterExponent * dw)
+        theory = -3 * sigma_t * (1 - mat.poisson) / young
+        assert s.shrinkage == pytest.approx(theory, rel=0.10)
+    # the layer below is still short of its own strain: it dried less
+    below = [i for i in real if abs(O.bodies[i].state.refPos[2] - z_layers[-2]) < 1e-9]
+    wet_below = max(O.bodies[i].state.waterContent for i in below)
+    assert wet_below > min(O.bodies[i].state.waterContent for i in first)
+
+
+def test_water_dependent_properties_set_the_time_step_and_stay_the_material_s_at_the_reference():
+    dx = 0.002
+    mat = hs.material(waterDependence=True)
+    _bar(dx=dx, drying=None)
+    O.bodies[0].material = mat
+    for b in O.bodies:
+        b.material = mat
+    O.engines = [w.SphTimeStepper()]
+    O.run(1, True)
+    wet = O.dt
+    for b in O.bodies:
+        if not b.state.isBoundary:
+            b.state.waterContent = 0.7
+    O.engines = [w.SphTimeStepper()]
+    O.run(1, True)
+    # dt ~ 1 / c_p ~ E^-1/2, and E = E0 exp(-10.29 (0.7 - 0.8))
+    assert O.dt / wet == pytest.approx(math.exp(-10.29 * 0.1 / 2), rel=1e-9)
+    # a particle at the reference water content has the material's properties exactly:
+    # the same run with and without waterDependence
+    runs = []
+    for dependence in (False, True):
+        O.reset()
+        m, ids = _bar(drying=None, waterDependence=dependence)
+        shrinkage = w.SphShrinkageEngine(finalShrinkage=-0.03, duration=0.01)
+        O.engines = hs.engines(damping=0.6, shrinkage=shrinkage)
+        O.run(150, True)
+        runs.append([tuple(s.stress.row(0)) + (s.maxDamage,) for s in _real()])
+    assert runs[0] == runs[1]
