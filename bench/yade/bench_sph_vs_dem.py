@@ -138,6 +138,12 @@ def argument_parser():
     )
     p.add_argument("--timing-stats", action="store_true", help="also print yade.timing.stats() of each model")
     p.add_argument(
+        "--drying",
+        action="store_true",
+        help="SPH dries from the top (SphMoistureEngine, water-dependent clay) "
+        "instead of the prescribed shrinkage",
+    )
+    p.add_argument(
         "--perf-ctl",
         default=None,
         help="control FIFO of `perf record --control fifo:CTL[,ACK] -D -1`: perf is enabled for the timed "
@@ -433,12 +439,18 @@ def build_sph(n, args, log):
 
     spacing = bar_spacing_for(n)
     sample = smp.werribee_bar(BAR["length"], BAR["width"], BAR["thickness"], spacing)
-    mat = hs.material(hm.werribee_clay(80))
+    mat = hs.material(hm.werribee_clay(80), waterDependence=bool(args.drying))
     O.materials.append(mat)
-    hs.add_sample(sample, mat)
+    hs.add_sample(sample, mat, drying_surface="top" if args.drying else None)
     del sample
-    shrink = SphShrinkageEngine(finalShrinkage=args.shrinkage, duration=1.0, label="shrinkage")
-    O.engines = hs.engines(damping=0.5, shrinkage=shrink, gravity=(0, 0, -9.81), verlet=args.sph_verlet)
+    if args.drying:  # the drying engine in place of the prescribed shrinkage
+        from yade.wrapper import SphMoistureEngine
+
+        moist = SphMoistureEngine(evaporationFlux=2.3e-5, timeScale=1e5, label="shrinkage")
+        O.engines = hs.engines(damping=0.5, moisture=moist, gravity=(0, 0, -9.81), verlet=args.sph_verlet)
+    else:
+        shrink = SphShrinkageEngine(finalShrinkage=args.shrinkage, duration=1.0, label="shrinkage")
+        O.engines = hs.engines(damping=0.5, shrinkage=shrink, gravity=(0, 0, -9.81), verlet=args.sph_verlet)
     g = smp.werribee_bar(BAR["length"], BAR["width"], BAR["thickness"], spacing)
     return {
         "sample": "Werribee bar 250 x 30 x 16 mm, spacing %.3f mm, grid %dx%dx%d + virtual %dx%dx%d"
@@ -500,7 +512,9 @@ def run_model(spec, args, log):
             "nActiveCracks": se.nActiveCracks,
             "nCracked": se.nCracked,
             "maxDamage": se.maxDamage,
-            "shrinkage_progress": O.engines[[engine_name(e) for e in O.engines].index("shrinkage")].progress,
+            "shrinkage_progress": getattr(
+                O.engines[[engine_name(e) for e in O.engines].index("shrinkage")], "progress", None
+            ),
         }
     # a check that the forces are not trivial
     f = [O.forces.f(b.id).norm() for b in list(O.bodies)[:: max(1, nb // 2000)]]

@@ -15,7 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
-__all__ = ["draw_top", "draw_side", "save_crack_maps", "save_comparison"]
+__all__ = ["draw_top", "draw_side", "save_crack_maps", "save_comparison", "save_drying_curves"]
 
 _MM = 1e3
 _CRACK = ListedColormap(["black"])
@@ -177,3 +177,39 @@ def save_comparison(
     if title:
         fig.suptitle(title)
     return _save(fig, path, dpi)
+
+
+def save_drying_curves(history, columns, path, *, title=None):
+    """The drying curve and the crack development of a drying run, from its history
+    (rows of ``columns``, which hold ``drying_time_h``, ``mean_gwc_pct``, ``cracked`` and
+    ``crack_depth_mm``): mean water content against drying time (left); cracked particles
+    and crack depth against drying time (right). Writes a PNG; returns the path."""
+    h = np.asarray(history, dtype=float)
+    if h.ndim != 2 or h.shape[0] == 0:
+        raise ValueError("history must hold at least one row")
+    col = {name: k for k, name in enumerate(columns)}
+    for name in ("drying_time_h", "mean_gwc_pct", "cracked", "crack_depth_mm"):
+        if name not in col:
+            raise ValueError(f"history columns must include {name!r}, got {list(columns)}")
+    t = h[:, col["drying_time_h"]]
+    fig = Figure(figsize=(10, 4))
+    FigureCanvasAgg(fig)
+    a, b = fig.subplots(1, 2)
+    a.plot(t, h[:, col["mean_gwc_pct"]], "b-")
+    a.set_xlabel("drying time [h]")
+    a.set_ylabel("mean water content [%]")
+    a.set_title("drying curve")
+    a.grid(alpha=0.3)
+    b.plot(t, h[:, col["cracked"]], "k-", label="cracked particles")
+    b.set_xlabel("drying time [h]")
+    b.set_ylabel("cracked particles")
+    b.grid(alpha=0.3)
+    c = b.twinx()
+    c.plot(t, h[:, col["crack_depth_mm"]], "r--", label="crack depth")
+    c.set_ylabel("crack depth from the top [mm]", color="r")
+    b.set_title("crack development")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    return Path(path)

@@ -322,6 +322,7 @@ class Controller:
         self._set_shrinkage = 0.0
         self.first_crack_gwc = None  # drying: mean water content [%] and drying time [h]
         self.first_crack_hours = None
+        self.first_crack_depth = None  # drying: depth of the first crack below the top [m]
         self.wall_end = None
         self.end_iter = self.end_time = None
         self.error = None
@@ -378,7 +379,22 @@ class Controller:
         if self.run.setup.opts["drying"]:
             e = self.run.shrink
             row += [float(100 * e.meanWaterContent), float(e.dryingTime / 3600)]
+            row.append(float(1e3 * self.crack_depth()))
         self.history.append(row)
+
+    def _cracked_real(self):
+        """Whether each real particle (order of the sample's real positions) is cracked by
+        the run's crack rule, read from the bodies."""
+        O, s = self.O, self.run.setup
+        thr = s.opts["crack_threshold"]
+        states = [O.bodies[i].state for i, v in zip(self.run.ids, s.sample.is_virtual) if not v]
+        return np.array([st.maxDamage > thr or st.fullFractures > 0 for st in states])
+
+    def crack_depth(self) -> float:
+        """Depth [m] to which the cracks reach down from the top: over the columns of real
+        particles whose top particle is cracked, the deepest run of cracked particles
+        down from it, less half a spacing below the last (0 without a crack at the top)."""
+        return column_crack_depth(self.run.setup.sample, self._cracked_real())
 
     def __call__(self):
         if self.done:
@@ -393,6 +409,11 @@ class Controller:
             if s.opts["drying"]:
                 self.first_crack_gwc = float(100 * self.run.shrink.meanWaterContent)
                 self.first_crack_hours = float(self.run.shrink.dryingTime / 3600)
+                # where it started: the depth below the top of the highest cracked particle
+                z = s.sample.real_positions[:, 2]
+                real = [i for i, v in zip(self.run.ids, s.sample.is_virtual) if not v]
+                hit = np.array([O.bodies[i].state.maxDamage > 0 for i in real])
+                self.first_crack_depth = float(z.max() - z[hit].max()) if hit.any() else None
         if self.first_full is None and st.nFullyFractured > 0:
             self.first_full = self.shrinkage()
         if t >= self.next_record:
@@ -587,6 +608,32 @@ def cracked(fields: dict, threshold: float) -> np.ndarray:
     return (np.asarray(fields["maxDamage"]) > threshold) | (np.asarray(fields["fullFractures"]) > 0)
 
 
+def column_crack_depth(sample, cracked_real) -> float:
+    """Depth [m] the cracks reach down from the top: over the columns (same x, y) of real
+    particles whose top particle is cracked, the longest run of cracked particles from the
+    top down, as (number of particles) x spacing; 0 if no top particle is cracked."""
+    pos = np.asarray(sample.real_positions)
+    cracked_real = np.asarray(cracked_real, dtype=bool)
+    if not cracked_real.any():
+        return 0.0
+    dx = sample.spacing
+    key = np.round(pos[:, :2] / (0.25 * dx)).astype(np.int64)
+    order = np.lexsort((-pos[:, 2], key[:, 1], key[:, 0]))  # columns, each from the top down
+    k, c = key[order], cracked_real[order]
+    new_column = np.ones(len(order), dtype=bool)
+    new_column[1:] = np.any(k[1:] != k[:-1], axis=1)
+    deepest, run, alive = 0, 0, False
+    for first, hit in zip(new_column, c):
+        if first:
+            run, alive = 0, True
+        if alive and hit:
+            run += 1
+            deepest = max(deepest, run)
+        else:
+            alive = False
+    return float(deepest * dx)
+
+
 def crack_maps(setup: Setup, fields: dict):
     """The :class:`hmsph.analysis.CrackMaps` of the run: reference positions, the crack
     rule of :func:`cracked`, coloured by maxDamage, crack opening, voxel = dx, the bar's
@@ -759,6 +806,9 @@ def _drying_details(r: Run, fields: dict) -> dict:
     return {
         "first_crack_gwc_pct": c.first_crack_gwc,
         "first_crack_drying_time_h": c.first_crack_hours,
+        "first_crack_depth_mm": None if c.first_crack_depth is None else 1e3 * c.first_crack_depth,
+        "final_crack_depth_mm": float(1e3 * c.crack_depth()),
+        "thickness_mm": float(1e3 * r.setup.opts["thickness"]),
         "final_mean_gwc_pct": float(100 * e.meanWaterContent),
         "final_top_gwc_pct": float(100 * wc[top].mean()),
         "final_bottom_gwc_pct": float(100 * wc[bottom].mean()),
@@ -790,7 +840,10 @@ def _parameters(r: Run) -> dict:
             "simulated_density_kg_m3": m.density,
             "mass_scaling": f"density x {s.opts['density_scale']:g}: dt and all simulated times x "
             f"{math.sqrt(s.opts['density_scale']):.4g}",
-            "loading": (
+            "loading": "drying from the top (SphMoistureEngine): each particle's volumetric eigenstrain "
+            "from its water content"
+            if s.opts["drying"]
+            else (
                 ("uniform " if s.kind == "bar" else "linear over height (SphShrinkageEngine mode 'linear'): ")
                 + (
                     "volumetric eigenstrain"
@@ -835,7 +888,7 @@ def _sph_details(r: Run, fields: dict) -> dict:
         "dt_last_s": float(O.dt),
         "build_time_s": r.build_time_s,
         "history_columns": ["t_s", "shrinkage", "cracked", "active", "fully_fractured", "max_damage"]
-        + (["mean_gwc_pct", "drying_time_h"] if r.setup.opts["drying"] else []),
+        + (["mean_gwc_pct", "drying_time_h", "crack_depth_mm"] if r.setup.opts["drying"] else []),
         "history": c.history,
         "timings_s": r.timings,
         "plugin": r.plugin,
@@ -882,6 +935,9 @@ def finish(r: Run, *, progress=say) -> dict:
     plots.save_crack_maps(
         maps, out / "sph_crack_maps.png", title=title, value_label="max damage (black: cracked)"
     )
+    if s.opts["drying"]:
+        sph = summ["sph"]
+        plots.save_drying_curves(sph["history"], sph["history_columns"], out / "drying.png", title=title)
     run_summary.save(summ, out / "summary.json")
     r.summary = summ
     if progress is not None:

@@ -119,3 +119,25 @@ def test_reanalyse_from_files(tmp_path):
     assert s["measures"]["n_transverse_cracks"] == 1
     assert json.loads((tmp_path / "summary.json").read_text())["parameters"]["crack_threshold"] == 0.5
     assert (tmp_path / "sph_crack_maps.png").is_file()
+
+
+def test_column_crack_depth_counts_the_cracked_run_from_the_top():
+    import numpy as np
+
+    from hmsph import samples
+
+    s = samples.werribee_bar(0.01, 0.006, 0.008, 0.002)  # 5 x 3 x 4 real particles
+    pos = s.real_positions
+    cracked = np.zeros(len(pos), dtype=bool)
+    assert runs.column_crack_depth(s, cracked) == 0.0
+    col = np.isclose(pos[:, 0], 0.005) & np.isclose(pos[:, 1], 0.003)
+    z = pos[:, 2]
+    cracked[col & (z > 0.004)] = True  # the top two particles of one column
+    assert runs.column_crack_depth(s, cracked) == pytest.approx(0.004)
+    cracked[col & np.isclose(z, 0.001)] = True  # below a gap: not counted
+    assert runs.column_crack_depth(s, cracked) == pytest.approx(0.004)
+    cracked[col] = True
+    assert runs.column_crack_depth(s, cracked) == pytest.approx(0.008)
+    buried = np.zeros(len(pos), dtype=bool)
+    buried[np.isclose(z, 0.003)] = True  # cracked inside, not at the top
+    assert runs.column_crack_depth(s, buried) == 0.0

@@ -158,7 +158,12 @@ def test_tiny_bar_dried_from_the_top(tmp_path):
     if summ["first_crack_shrinkage"] is not None:
         assert 80 > d["first_crack_gwc_pct"] > d["final_mean_gwc_pct"]
         assert 0 < d["first_crack_drying_time_h"] < 2.0
-    assert summ["sph"]["history_columns"][-2:] == ["mean_gwc_pct", "drying_time_h"]
+    assert summ["sph"]["history_columns"][-3:] == ["mean_gwc_pct", "drying_time_h", "crack_depth_mm"]
+    history = np.array(summ["sph"]["history"])
+    gwc, hours, depth = history[:, -3], history[:, -2], history[:, -1]
+    assert np.all(np.diff(gwc) <= 0) and np.all(np.diff(hours) >= 0) and hours[-1] > hours[0]  # drying
+    assert 0 <= depth.max() <= 6.0 and d["final_crack_depth_mm"] == pytest.approx(depth[-1])
+    check_png(out / "drying.png", (400, 1000))
     f = np.load(out / "fields.npz")
     assert f["waterContent"].shape == (summ["particles"],)
     assert 100 * f["waterContent"].mean() == pytest.approx(d["final_mean_gwc_pct"], rel=1e-9)
