@@ -184,6 +184,12 @@ class Setup:
             load = f"shrinkage {self.shrinkage_top:+.4g} (top) to {self.shrinkage_bottom:+.4g} (bottom)"
         if o["shrinkage_form"] == "stress":
             load += " as shrinkage stress E x strain"
+        if o["drying"]:
+            load = (
+                f"drying from the top for {o['drying_hours']:g} h ({o['evaporation_flux']:g} kg/(m^2 s), "
+                f"D {o['diffusivity']:g} m^2/s)"
+                + (", E and strengths following the water content" if self.kind == "bar" else "")
+            )
         return (
             f"{geo}, spacing {s.spacing*1e3:g} mm: {s.n_real} particles + {s.n_virtual} virtual "
             f"({s.nx} x {s.ny} x {s.nz}); {m.name}, E {m.young/1e6:.4g} MPa, sig_t "
@@ -488,6 +494,9 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
         w0 = float(o["gwc"]) / 100.0
         rho_d = setup.base_material.density / (1.0 + w0)
         moist = {
+            # Werribee clay's E, sig_t and G_I follow its water content (Tran et al. 2020);
+            # the disc material has no such laws
+            "waterDependence": setup.kind == "bar",
             "diffusivity": float(o["diffusivity"]),
             "referenceWaterContent": w0,
             "dryDensity": rho_d,

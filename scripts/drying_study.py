@@ -1,0 +1,255 @@
+"""The drying study: Werribee bars dried from the top (``scripts/werribee.py --drying``),
+against the same bars under the prescribed shrinkage ramp.
+
+    yade -n -x scripts/drying_study.py                 # four bars (about half an hour)
+    yade -n -x scripts/drying_study.py --cases dry-h8  # one of them
+
+Each case runs scripts/werribee.py --drying in a child YADE (as scripts/validate.py does;
+a case whose summary.json exists is read, not run again, unless --redo). The prescribed-
+ramp bars of the same thicknesses are read from a results.json of scripts/validate.py
+(--ramp-results; by default doc/data's latest), so that the two loadings sit side by side.
+
+The trends (what is asserted, and its tolerance):
+
+- ``drying-top-first``: in every drying bar the first crack opens in the top layer;
+- ``drying-deepening``: the cracks deepen as the bar dries: the crack depth from the top
+  never decreases over the history, and at the end it is deeper than at a quarter of the
+  drying time;
+- ``drying-clock``: running the same four hours of drying over twice the mechanical time
+  (duration 0.3 -> 0.6 s, a clock twice finer) moves the crack count and mean spacing by
+  at most 10 %;
+- ``drying-thickness``: as for the prescribed ramp (scripts/validate.py, bar-thickness):
+  the count does not grow with the thickness, falls from 8 to 16 mm, and the mean spacing
+  grows from 8 to 16 mm.
+
+Outputs in --out (default out/drying-study): one folder per case, ``results.json`` (rows,
+trends, commit), ``drying-study.md`` (the tables) and ``drying-curves.png``. Exits 1 when
+a trend fails, 2 when a case could not run.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import shlex
+import sys
+from pathlib import Path
+
+_SELF = Path(__file__) if Path(__file__).name == "drying_study.py" else Path(sys.argv[0])
+ROOT = _SELF.resolve().parents[1]
+sys.path.insert(0, str(ROOT / "py"))
+
+from hmsph.framework import child  # noqa: E402
+from hmsph.framework.progress import say  # noqa: E402
+
+_spec = importlib.util.spec_from_file_location("validate", ROOT / "scripts" / "validate.py")
+validate = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(validate)
+
+RAMP_RESULTS = ROOT / "doc" / "data" / "validate-2026-12-16.json"
+CLOCK_TOLERANCE = 0.10
+
+
+def cases() -> dict:
+    """name -> (kind, options of scripts/werribee.py, in its units)."""
+    c = {f"dry-h{h}": ("bar", {"thickness": h, "drying": None}) for h in (8, 12, 16)}
+    c["dry-h8-clock0.6"] = ("bar", {"thickness": 8, "drying": None, "duration": 0.6})
+    return c
+
+
+def command(yade, opts, folder, threads):
+    """The child command of a case; a None option is a flag."""
+    flags = [k for k, v in opts.items() if v is None]
+    cmd = validate.command(yade, "bar", {k: v for k, v in opts.items() if v is not None}, folder, threads)
+    return cmd + [f"--{k}" for k in flags]
+
+
+def drying_row(case, opts, folder: Path) -> dict:
+    """The validation row of a case, with its drying measures and history."""
+    r = validate.row_with_fields(case, "bar", {k: v for k, v in opts.items() if v is not None}, folder)
+    summ = json.loads((folder / "summary.json").read_text())
+    d = summ["drying"]
+    cols = summ["sph"]["history_columns"]
+    hist = summ["sph"]["history"]
+    r["drying"] = d
+    r["history"] = {name: [row[k] for row in hist] for k, name in enumerate(cols)}
+    return r
+
+
+def check(name: str, rows: dict, needed: list) -> dict:
+    """A trend's verdict: {trend, cases, passed, what, values}."""
+    if name == "drying-top-first":
+        depth = {c: rows[c]["drying"]["first_crack_depth_mm"] for c in needed}
+        spacing = {c: rows[c]["spacing_mm"] for c in needed}
+        ok = all(depth[c] is not None and depth[c] < 0.5 * spacing[c] for c in needed)
+        what = "first crack in the top layer: depth of the first cracked particle below the top " + ", ".join(
+            f"{c} {depth[c]:.2f} mm" if depth[c] is not None else f"{c} no crack" for c in needed
+        )
+        return {"trend": name, "cases": needed, "passed": ok, "what": what, "values": depth}
+    if name == "drying-deepening":
+        ok, parts, values = True, [], {}
+        for c in needed:
+            h = rows[c]["history"]
+            t, depth = h["drying_time_h"], h["crack_depth_mm"]
+            quarter = next(dd for tt, dd in zip(t, depth) if tt >= 0.25 * t[-1])
+            monotone = all(b >= a for a, b in zip(depth, depth[1:]))
+            ok = ok and monotone and depth[-1] > quarter
+            values[c] = {"quarter_mm": quarter, "end_mm": depth[-1], "monotone": monotone}
+            parts.append(f"{c} {quarter:.1f} -> {depth[-1]:.1f} mm{'' if monotone else ' (not monotone)'}")
+        return {"trend": name, "cases": needed, "passed": ok, "what": "crack depth, quarter -> end of "
+                "the drying: " + ", ".join(parts), "values": values}
+    if name == "drying-clock":
+        v = validate.check("rate", rows, needed)
+        v["trend"] = name
+        v["what"] = v["what"].replace("ramp", "mechanical time of the drying")
+        return v
+    if name == "drying-thickness":
+        v = validate.check("bar-thickness", rows, needed)
+        v["trend"] = name
+        return v
+    raise ValueError(f"unknown trend {name!r}")
+
+
+def trends() -> dict:
+    return {
+        "drying-top-first": ["dry-h8", "dry-h12", "dry-h16"],
+        "drying-deepening": ["dry-h8", "dry-h12", "dry-h16"],
+        "drying-clock": ["dry-h8", "dry-h8-clock0.6"],
+        "drying-thickness": ["dry-h8", "dry-h12", "dry-h16"],
+    }
+
+
+def ramp_rows(path: Path) -> tuple:
+    """The prescribed-ramp bars of 8, 12 and 16 mm from a validate.py results.json, and
+    its commit."""
+    if not path.is_file():
+        return {}, None
+    data = json.loads(path.read_text())
+    rows = {r["case"]: r for r in data["rows"] if r["case"] in ("bar-h8", "bar-h12", "bar-h16")}
+    return rows, data.get("commit")
+
+
+def _num(v, fmt="{:.1f}"):
+    return "-" if v is None else fmt.format(v)
+
+
+def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> str:
+    lines = [
+        f"Cases and trends of `scripts/drying_study.py`, commit {head}; the prescribed ramp from "
+        f"`scripts/validate.py` at commit {ramp_commit}.",
+        "",
+        "| bar | loading | count | mean spacing [mm] | CIF "
+        "| first crack: mean GWC [%] / drying [h] / depth [mm] "
+        "| end: GWC mean / top / bottom [%] | crack depth at the end [mm] | evaporated [g] "
+        "| crack faces / top area |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for case, r in rows.items():
+        d = r["drying"]
+        faces = d["crack_face_area_m2"] / d["drying_surface_m2"] if d["drying_surface_m2"] else None
+        lines.append(
+            f"| {r['thickness_mm']:g} mm | drying, {r['duration_s']:g} s | {r['transverse_cracks']} "
+            f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} "
+            f"| {_num(d['first_crack_gwc_pct'], '{:.2f}')} / "
+            f"{_num(d['first_crack_drying_time_h'], '{:.2f}')} / {_num(d['first_crack_depth_mm'])} "
+            f"| {d['final_mean_gwc_pct']:.1f} / {d['final_top_gwc_pct']:.1f} / "
+            f"{d['final_bottom_gwc_pct']:.1f} "
+            f"| {d['final_crack_depth_mm']:.1f} | {1e3 * d['evaporated_kg']:.1f} | {_num(faces, '{:.2f}')} |"
+        )
+    for case, r in ramp.items():
+        lines.append(
+            f"| {r['thickness_mm']:g} mm | ramp to -5 %, {r.get('duration_s', 0.3):g} s "
+            f"| {r['transverse_cracks']} "
+            f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} | - | - | - | - | - |"
+        )
+    lines += ["", "| trend | passed | what |", "|---|---|---|"]
+    lines += [f"| {v['trend']} | {'yes' if v['passed'] else 'no'} | {v['what']} |" for v in verdicts]
+    return "\n".join(lines) + "\n"
+
+
+def plot(rows: dict, path: Path):
+    """Mean water content and crack depth against drying time, every case."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10, 4))
+    FigureCanvasAgg(fig)
+    a, b = fig.subplots(1, 2)
+    for case, r in rows.items():
+        h = r["history"]
+        a.plot(h["drying_time_h"], h["mean_gwc_pct"], label=case)
+        b.plot(h["drying_time_h"], h["crack_depth_mm"], label=case)
+    a.set_xlabel("drying time [h]")
+    a.set_ylabel("mean water content [%]")
+    b.set_xlabel("drying time [h]")
+    b.set_ylabel("crack depth from the top [mm]")
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
+def argument_parser():
+    p = argparse.ArgumentParser(prog="drying_study.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", default="out/drying-study", help="output folder (default %(default)s)")
+    p.add_argument("--cases", nargs="+", default=None, help="run only these cases (default: all)")
+    p.add_argument("--yade", default=None, help="the yade to run the cases with (default: the build's)")
+    p.add_argument("--threads", type=int, default=2, help="threads of each case (default 2)")
+    p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
+    p.add_argument("--ramp-results", default=str(RAMP_RESULTS), help="validate.py results of the ramp bars")
+    p.add_argument("--dry-run", action="store_true", help="print the commands only")
+    return p
+
+
+def main(argv=None) -> int:
+    a = argument_parser().parse_args(argv)
+    all_cases = cases()
+    wanted = a.cases or list(all_cases)
+    unknown = [c for c in wanted if c not in all_cases]
+    if unknown:
+        argument_parser().error(f"unknown case(s) {', '.join(unknown)}; known: {', '.join(all_cases)}")
+    out = Path(a.out)
+    yade = child.yade_command(a.yade)
+    head = validate.commit()
+    rows, failed = {}, []
+    for case in wanted + [c for c in all_cases if c not in wanted]:
+        _, opts = all_cases[case]
+        folder = out / case
+        cmd = command(yade, opts, folder, a.threads)
+        if a.dry_run:
+            print(" ".join(shlex.quote(c) for c in cmd))
+            continue
+        if case in wanted and (a.redo or not (folder / "summary.json").is_file()):
+            say(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}")
+            ran = child.run(cmd, on_line=say, log=None)
+            if ran.returncode != 0:
+                print(f"== {case} failed ({ran.reason})", file=sys.stderr)
+                failed.append(case)
+                continue
+            say(f"== {case} done in {ran.wall_s:.0f} s")
+        if (folder / "summary.json").is_file():
+            rows[case] = drying_row(case, opts, folder)
+    if a.dry_run:
+        return 0
+    rows = {c: rows[c] for c in all_cases if c in rows}
+    ramp, ramp_commit = ramp_rows(Path(a.ramp_results))
+    verdicts = [check(n, rows, need) for n, need in trends().items() if all(c in rows for c in need)]
+    out.mkdir(parents=True, exist_ok=True)
+    result = {"commit": head, "ramp_commit": ramp_commit, "rows": list(rows.values()), "trends": verdicts}
+    (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
+    text = markdown(rows, ramp, ramp_commit, verdicts, head)
+    (out / "drying-study.md").write_text(text)
+    if rows:
+        plot(rows, out / "drying-curves.png")
+    print(text)
+    for v in verdicts:
+        print(f"{'passed' if v['passed'] else 'FAILED'}: {v['trend']}: {v['what']}")
+    if failed:
+        print(f"cases that did not run: {' '.join(failed)}", file=sys.stderr)
+        return 2
+    return 0 if all(v["passed"] for v in verdicts) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
