@@ -6,36 +6,12 @@ from pathlib import Path
 
 import matplotlib.image as mpimg
 import pytest
+from fake_runs import fake_summary
 
 ROOT = Path(__file__).resolve().parents[2]
 spec = importlib.util.spec_from_file_location("thickness_study", ROOT / "scripts" / "thickness_study.py")
 study = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(study)
-
-
-def fake_summary(kind, h, n):
-    area = 0.25 * 0.03 if kind == "bar" else 3.2e-3
-    return {
-        "particles": 100,
-        "fixed_particles": 50,
-        "time_steps": 10,
-        "wall_time_s": 1.0,
-        "peak_memory_mb": 1.0,
-        "parameters": {"threads": 2},
-        "first_crack_shrinkage": -0.003,
-        "full_fractures": 5,
-        "measures": {
-            "n_transverse_cracks": n if kind == "bar" else None,
-            "transverse_spacing_mean_m": 0.25 / (n + 1) if kind == "bar" else None,
-            "n_segments": n,
-            "n_junctions": 0,
-            "n_clods": n + 1,
-            "crack_intensity_factor": 0.1,
-            "total_crack_length_m": 0.03 * n,
-            "total_area_m2": area,
-            "crack_depth_mean_m": h * 1e-3,
-        },
-    }
 
 
 def test_parse_case():
