@@ -159,6 +159,7 @@ def test_tiny_bar_dried_from_the_top(tmp_path):
         assert 80 > d["first_crack_gwc_pct"] > d["final_mean_gwc_pct"]
         assert 0 < d["first_crack_drying_time_h"] < 2.0
     assert summ["sph"]["history_columns"][-3:] == ["mean_gwc_pct", "drying_time_h", "crack_depth_mm"]
+    assert summ["parameters"]["sph_material"]["waterDependence"] is True  # Werribee clay's laws
     history = np.array(summ["sph"]["history"])
     gwc, hours, depth = history[:, -3], history[:, -2], history[:, -1]
     assert np.all(np.diff(gwc) <= 0) and np.all(np.diff(hours) >= 0) and hours[-1] > hours[0]  # drying
@@ -169,6 +170,21 @@ def test_tiny_bar_dried_from_the_top(tmp_path):
     assert 100 * f["waterContent"].mean() == pytest.approx(d["final_mean_gwc_pct"], rel=1e-9)
     frames = sorted(out.glob("sph-*.vtu"))
     assert "waterContent" in frames[-1].read_text()
+
+
+def test_tiny_disc_dried_from_the_top(tmp_path):
+    """scripts/disc.py --drying: the disc's top evaporates at the flux asked for; the disc
+    material keeps its properties (it has no water-content laws)."""
+    out = tmp_path / "dry-disc"
+    opts = dict(TINY_DISC, out=str(out), threads=1, drying=True, drying_hours=1.0, crack_drying=0.0)
+    summ = runs.run("disc", opts, progress=None)
+    d = summ["drying"]
+    assert d["drying_surface_m2"] > 0
+    expected = 2.3e-5 * d["drying_surface_m2"] * d["drying_time_h"] * 3600
+    assert d["evaporated_kg"] == pytest.approx(expected, rel=1e-6)
+    assert d["final_top_gwc_pct"] < d["final_bottom_gwc_pct"] < 80
+    assert summ["parameters"]["sph_material"]["waterDependence"] is False
+    assert (out / "drying.png").is_file()
 
 
 def test_the_same_seed_gives_the_same_run_and_another_seed_another(tmp_path):
