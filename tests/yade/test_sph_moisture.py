@@ -276,7 +276,7 @@ def _mould(n, nz, dx, mat):
     return real, top
 
 
-def test_a_restrained_layer_dried_from_the_top_first_cracks_at_the_top_at_the_restrained_strain():
+def test_a_restrained_layer_dried_from_the_top_first_cracks_at_the_top_at_the_restrained_strain(measured):
     """A layer in a rigid, rough mould, dried from the top: the top layer shrinks most and
     cracks first, when its shrinkage eigenstrain reaches the restrained-layer value
     -3 sigma_t (1 - nu) / E of its own water content (waterDependence: E and sigma_t
@@ -304,6 +304,7 @@ def test_a_restrained_layer_dried_from_the_top_first_cracks_at_the_top_at_the_re
         young = mat.young * math.exp(mat.youngWaterExponent * dw)
         sigma_t = mat.tensileStrength * math.exp(mat.strengthWaterExponent * dw)
         theory = -3 * sigma_t * (1 - mat.poisson) / young
+        measured(f"body {i}: shrinkage at its first crack, restrained-layer value", [s.shrinkage, theory])
         assert s.shrinkage == pytest.approx(theory, rel=0.10)
     # the layer below is still short of its own strain: it dried less
     below = [i for i in real if abs(O.bodies[i].state.refPos[2] - z_layers[-2]) < 1e-9]
