@@ -1,7 +1,7 @@
 """The drying study: Werribee bars dried from the top (``scripts/werribee.py --drying``),
 against the same bars under the prescribed shrinkage ramp.
 
-    yade -n -x scripts/drying_study.py                 # four bars (about half an hour)
+    yade -n -x scripts/drying_study.py                 # four bars (hours on two cores)
     yade -n -x scripts/drying_study.py --cases dry-h8  # one of them
 
 Each case runs scripts/werribee.py --drying in a child YADE (as scripts/validate.py does;
@@ -16,11 +16,10 @@ The trends (what is asserted, and its tolerance):
   never decreases over the history, and at the end it is deeper than at a quarter of the
   drying time;
 - ``drying-clock``: running the same four hours of drying over twice the mechanical time
-  (duration 0.3 -> 0.6 s, a clock twice finer) moves the crack count and mean spacing by
-  at most 10 %;
-- ``drying-thickness``: as for the prescribed ramp (scripts/validate.py, bar-thickness):
-  the count does not grow with the thickness, falls from 8 to 16 mm, and the mean spacing
-  grows from 8 to 16 mm.
+  (duration 0.3 -> 0.6 s, a clock twice finer) moves the crack count and mean spacing of
+  the 100 mm bar by at most 10 %;
+- ``drying-thickness``: as for the prescribed ramp (scripts/validate.py, bar-thickness),
+  on the 100 mm bars: the count falls from 8 to 16 mm and the mean spacing grows.
 
 Outputs in --out (default out/drying-study): one folder per case, ``results.json`` (rows,
 trends, commit), ``drying-study.md`` (the tables) and ``drying-curves.png``. Exits 1 when
@@ -51,10 +50,14 @@ CLOCK_TOLERANCE = 0.10
 
 
 def cases() -> dict:
-    """name -> (kind, options of scripts/werribee.py, in its units)."""
-    c = {f"dry-h{h}": ("bar", {"thickness": h, "drying": None}) for h in (8, 12, 16)}
-    c["dry-h8-clock0.6"] = ("bar", {"thickness": 8, "drying": None, "duration": 0.6})
-    return c
+    """name -> (kind, options of scripts/werribee.py, in its units). The default bar, then
+    bars of 100 mm (what two cores afford for the clock and thickness pairs)."""
+    return {
+        "dry-h8": ("bar", {"thickness": 8, "drying": None}),
+        "dry-h8-L100": ("bar", {"thickness": 8, "length": 100, "drying": None}),
+        "dry-h8-L100-clock0.6": ("bar", {"thickness": 8, "length": 100, "duration": 0.6, "drying": None}),
+        "dry-h16-L100": ("bar", {"thickness": 16, "length": 100, "drying": None}),
+    }
 
 
 def command(yade, opts, folder, threads):
@@ -112,10 +115,10 @@ def check(name: str, rows: dict, needed: list) -> dict:
 
 def trends() -> dict:
     return {
-        "drying-top-first": ["dry-h8", "dry-h12", "dry-h16"],
-        "drying-deepening": ["dry-h8", "dry-h12", "dry-h16"],
-        "drying-clock": ["dry-h8", "dry-h8-clock0.6"],
-        "drying-thickness": ["dry-h8", "dry-h12", "dry-h16"],
+        "drying-top-first": ["dry-h8", "dry-h8-L100", "dry-h16-L100"],
+        "drying-deepening": ["dry-h8", "dry-h8-L100", "dry-h16-L100"],
+        "drying-clock": ["dry-h8-L100", "dry-h8-L100-clock0.6"],
+        "drying-thickness": ["dry-h8-L100", "dry-h16-L100"],
     }
 
 
@@ -125,8 +128,13 @@ def ramp_rows(path: Path) -> tuple:
     if not path.is_file():
         return {}, None
     data = json.loads(path.read_text())
-    rows = {r["case"]: r for r in data["rows"] if r["case"] in ("bar-h8", "bar-h12", "bar-h16")}
+    keep = ("bar-h8", "bar-h12", "bar-h16", "bar-h8-L100")
+    rows = {r["case"]: r for r in data["rows"] if r["case"] in keep}
     return rows, data.get("commit")
+
+
+def _bar(r) -> str:
+    return f"{r['thickness_mm']:g} x {float((r.get('options') or {}).get('length', 250)):g} mm"
 
 
 def _num(v, fmt="{:.1f}"):
@@ -138,7 +146,7 @@ def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> 
         f"Cases and trends of `scripts/drying_study.py`, commit {head}; the prescribed ramp from "
         f"`scripts/validate.py` at commit {ramp_commit}.",
         "",
-        "| bar | loading | count | mean spacing [mm] | CIF "
+        "| bar (thickness x length) | loading | count | mean spacing [mm] | CIF "
         "| first crack: mean GWC [%] / drying [h] / depth [mm] "
         "| end: GWC mean / top / bottom [%] | crack depth at the end [mm] | evaporated [g] "
         "| crack faces / top area |",
@@ -148,7 +156,7 @@ def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> 
         d = r["drying"]
         faces = d["crack_face_area_m2"] / d["drying_surface_m2"] if d["drying_surface_m2"] else None
         lines.append(
-            f"| {r['thickness_mm']:g} mm | drying, {r['duration_s']:g} s | {r['transverse_cracks']} "
+            f"| {_bar(r)} | drying, {r['duration_s']:g} s | {r['transverse_cracks']} "
             f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} "
             f"| {_num(d['first_crack_gwc_pct'], '{:.2f}')} / "
             f"{_num(d['first_crack_drying_time_h'], '{:.2f}')} / {_num(d['first_crack_depth_mm'])} "
@@ -158,7 +166,7 @@ def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> 
         )
     for case, r in ramp.items():
         lines.append(
-            f"| {r['thickness_mm']:g} mm | ramp to -5 %, {r.get('duration_s', 0.3):g} s "
+            f"| {_bar(r)} | ramp to -5 %, {r.get('duration_s', 0.3):g} s "
             f"| {r['transverse_cracks']} "
             f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} | - | - | - | - | - |"
         )

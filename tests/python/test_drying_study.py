@@ -18,15 +18,15 @@ def row(first_depth, depth, spacing=2.0):
     }
 
 
-CASES = ["dry-h8", "dry-h12", "dry-h16"]
+CASES = ["dry-h8", "dry-h8-L100", "dry-h16-L100"]
 
 
 def test_the_first_crack_must_be_in_the_top_layer():
     rows = {c: row(0.0, [0, 2, 4, 6, 8]) for c in CASES}
     assert study.check("drying-top-first", rows, CASES)["passed"]
-    rows["dry-h12"] = row(2.0, [0, 2, 4, 6, 8])  # one layer down
+    rows["dry-h8-L100"] = row(2.0, [0, 2, 4, 6, 8])  # one layer down
     assert not study.check("drying-top-first", rows, CASES)["passed"]
-    rows["dry-h12"] = row(None, [0, 0, 0, 0, 0])  # no crack at all
+    rows["dry-h8-L100"] = row(None, [0, 0, 0, 0, 0])  # no crack at all
     assert not study.check("drying-top-first", rows, CASES)["passed"]
 
 
@@ -34,7 +34,7 @@ def test_the_cracks_must_deepen_and_never_close_up():
     rows = {c: row(0.0, [0, 2, 2, 4, 6]) for c in CASES}
     v = study.check("drying-deepening", rows, CASES)
     assert v["passed"] and v["values"]["dry-h8"] == {"quarter_mm": 2, "end_mm": 6, "monotone": True}
-    rows["dry-h16"] = row(0.0, [0, 4, 2, 4, 6])  # shallower again for a while
+    rows["dry-h16-L100"] = row(0.0, [0, 4, 2, 4, 6])  # shallower again for a while
     assert not study.check("drying-deepening", rows, CASES)["passed"]
-    rows["dry-h16"] = row(0.0, [0, 4, 4, 4, 4])  # no deeper after the first quarter
+    rows["dry-h16-L100"] = row(0.0, [0, 4, 4, 4, 4])  # no deeper after the first quarter
     assert not study.check("drying-deepening", rows, CASES)["passed"]
