@@ -12,9 +12,9 @@ ramp bars of the same thicknesses are read from a results.json of scripts/valida
 The trends (what is asserted, and its tolerance):
 
 - ``drying-top-first``: in every drying bar the first crack opens in the top layer;
-- ``drying-deepening``: the cracks deepen as the bar dries: the crack depth from the top
-  never decreases over the history, and at the end it is deeper than at a quarter of the
-  drying time;
+- ``drying-deepening``: the cracks start at the top and deepen as the bar dries: the
+  crack depth from the top never decreases over the history, and ends deeper than it was
+  when a crack first reached down from the top;
 - ``drying-clock``: running the same four hours of drying over twice the mechanical time
   (duration 0.3 -> 0.6 s, a clock twice finer) moves the crack count and mean spacing of
   the 100 mm bar by at most 10 %;
@@ -94,13 +94,29 @@ def check(name: str, rows: dict, needed: list) -> dict:
         for c in needed:
             h = rows[c]["history"]
             t, depth = h["drying_time_h"], h["crack_depth_mm"]
-            quarter = next(dd for tt, dd in zip(t, depth) if tt >= 0.25 * t[-1])
+            k = next((i for i, dd in enumerate(depth) if dd > 0), None)
             monotone = all(b >= a for a, b in zip(depth, depth[1:]))
-            ok = ok and monotone and depth[-1] > quarter
-            values[c] = {"quarter_mm": quarter, "end_mm": depth[-1], "monotone": monotone}
-            parts.append(f"{c} {quarter:.1f} -> {depth[-1]:.1f} mm{'' if monotone else ' (not monotone)'}")
-        return {"trend": name, "cases": needed, "passed": ok, "what": "crack depth, quarter -> end of "
-                "the drying: " + ", ".join(parts), "values": values}
+            if k is None:
+                ok = False
+                values[c] = None
+                parts.append(f"{c}: no crack reaches the top")
+                continue
+            # when a crack first reaches down from the top, and when the deepest one does
+            deepest = next(i for i, dd in enumerate(depth) if dd == depth[-1])
+            ok = ok and monotone and depth[-1] > depth[k]
+            values[c] = {
+                "first_mm": depth[k],
+                "first_h": t[k],
+                "end_mm": depth[-1],
+                "end_reached_h": t[deepest],
+                "monotone": monotone,
+            }
+            parts.append(
+                f"{c} {depth[k]:.0f} mm at {t[k]:.2f} h -> {depth[-1]:.0f} mm at {t[deepest]:.2f} h"
+                + ("" if monotone else " (not monotone)")
+            )
+        return {"trend": name, "cases": needed, "passed": ok, "what": "crack depth from the top, when "
+                "a crack first reaches down from it -> its largest: " + ", ".join(parts), "values": values}
     if name == "drying-clock":
         v = validate.check("rate", rows, needed)
         v["trend"] = name

@@ -31,10 +31,14 @@ def test_the_first_crack_must_be_in_the_top_layer():
 
 
 def test_the_cracks_must_deepen_and_never_close_up():
-    rows = {c: row(0.0, [0, 2, 2, 4, 6]) for c in CASES}
+    rows = {c: row(0.0, [0, 2, 2, 6, 6]) for c in CASES}
     v = study.check("drying-deepening", rows, CASES)
-    assert v["passed"] and v["values"]["dry-h8"] == {"quarter_mm": 2, "end_mm": 6, "monotone": True}
+    assert v["passed"]
+    expected = {"first_mm": 2, "first_h": 1.0, "end_mm": 6, "end_reached_h": 3.0, "monotone": True}
+    assert v["values"]["dry-h8"] == expected
     rows["dry-h16-L100"] = row(0.0, [0, 4, 2, 4, 6])  # shallower again for a while
     assert not study.check("drying-deepening", rows, CASES)["passed"]
-    rows["dry-h16-L100"] = row(0.0, [0, 4, 4, 4, 4])  # no deeper after the first quarter
+    rows["dry-h16-L100"] = row(0.0, [0, 4, 4, 4, 4])  # through at once: no deepening
+    assert not study.check("drying-deepening", rows, CASES)["passed"]
+    rows["dry-h16-L100"] = row(None, [0, 0, 0, 0, 0])  # no crack at the top
     assert not study.check("drying-deepening", rows, CASES)["passed"]
