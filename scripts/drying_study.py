@@ -30,7 +30,6 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
-import shlex
 import sys
 from pathlib import Path
 
@@ -39,7 +38,6 @@ ROOT = _SELF.resolve().parents[1]
 sys.path.insert(0, str(ROOT / "py"))
 
 from hmsph.framework import child  # noqa: E402
-from hmsph.framework.progress import say  # noqa: E402
 
 _spec = importlib.util.spec_from_file_location("validate", ROOT / "scripts" / "validate.py")
 validate = importlib.util.module_from_spec(_spec)
@@ -236,27 +234,17 @@ def main(argv=None) -> int:
     out = Path(a.out)
     yade = child.yade_command(a.yade)
     head = validate.commit()
-    rows, failed = {}, []
-    for case in wanted + [c for c in all_cases if c not in wanted]:
-        _, opts = all_cases[case]
-        folder = out / case
-        cmd = command(yade, opts, folder, a.threads)
-        if a.dry_run:
-            print(" ".join(shlex.quote(c) for c in cmd))
-            continue
-        if case in wanted and (a.redo or not (folder / "summary.json").is_file()):
-            say(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}")
-            ran = child.run(cmd, on_line=say, log=None)
-            if ran.returncode != 0:
-                print(f"== {case} failed ({ran.reason})", file=sys.stderr)
-                failed.append(case)
-                continue
-            say(f"== {case} done in {ran.wall_s:.0f} s")
-        if (folder / "summary.json").is_file():
-            rows[case] = drying_row(case, opts, folder)
+    rows, failed = validate.run_cases(
+        all_cases,
+        wanted,
+        out,
+        lambda kind, opts, folder: command(yade, opts, folder, a.threads),
+        lambda case, kind, opts, folder: drying_row(case, opts, folder),
+        redo=a.redo,
+        dry_run=a.dry_run,
+    )
     if a.dry_run:
         return 0
-    rows = {c: rows[c] for c in all_cases if c in rows}
     ramp, ramp_commit = ramp_rows(Path(a.ramp_results))
     verdicts = [check(n, rows, need) for n, need in trends().items() if all(c in rows for c in need)]
     out.mkdir(parents=True, exist_ok=True)

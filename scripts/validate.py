@@ -325,6 +325,34 @@ def argument_parser():
     return p
 
 
+def run_cases(all_cases: dict, wanted: list, out: Path, make_command, read_row, *, redo: bool, dry_run: bool):
+    """Runs the ``wanted`` cases of ``all_cases`` (name -> (kind, options)) in child YADE
+    processes, each into out/<case>: those asked for first, in the order asked, each only
+    if its summary.json is missing (or ``redo``); then reads every case that has one.
+    make_command(kind, options, folder) is a case's command, read_row(case, kind,
+    options, folder) its row. ``dry_run`` prints the commands only. Returns (rows in the
+    cases' order, the cases that failed)."""
+    rows, failed = {}, []
+    for case in wanted + [c for c in all_cases if c not in wanted]:
+        kind, opts = all_cases[case]
+        folder = out / case
+        cmd = make_command(kind, opts, folder)
+        if dry_run:
+            print(" ".join(shlex.quote(c) for c in cmd))
+            continue
+        if case in wanted and (redo or not (folder / "summary.json").is_file()):
+            say(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}")
+            ran = child.run(cmd, on_line=say, log=None)
+            if ran.returncode != 0:
+                print(f"== {case} failed ({ran.reason})", file=sys.stderr)
+                failed.append(case)
+                continue
+            say(f"== {case} done in {ran.wall_s:.0f} s")
+        if (folder / "summary.json").is_file():
+            rows[case] = read_row(case, kind, opts, folder)
+    return {c: rows[c] for c in all_cases if c in rows}, failed
+
+
 def main(argv=None) -> int:
     a = argument_parser().parse_args(argv)
     all_cases = cases(a.quick)
@@ -335,28 +363,17 @@ def main(argv=None) -> int:
     out = Path(a.out or ("out/validate-quick" if a.quick else "out/validate"))
     yade = child.yade_command(a.yade)
     head = commit()
-    rows, failed = {}, []
-    # the cases asked for first, in the order asked; then the others, read if they ran
-    for case in wanted + [c for c in all_cases if c not in wanted]:
-        kind, opts = all_cases[case]
-        folder = out / case
-        cmd = command(yade, kind, opts, folder, a.threads)
-        if a.dry_run:
-            print(" ".join(shlex.quote(c) for c in cmd))
-            continue
-        if case in wanted and (a.redo or not (folder / "summary.json").is_file()):
-            say(f"== {case}: {' '.join(shlex.quote(c) for c in cmd)}")
-            ran = child.run(cmd, on_line=say, log=None)
-            if ran.returncode != 0:
-                print(f"== {case} failed ({ran.reason})", file=sys.stderr)
-                failed.append(case)
-                continue
-            say(f"== {case} done in {ran.wall_s:.0f} s")
-        if (folder / "summary.json").is_file():
-            rows[case] = row_with_fields(case, kind, opts, folder)
+    rows, failed = run_cases(
+        all_cases,
+        wanted,
+        out,
+        lambda kind, opts, folder: command(yade, kind, opts, folder, a.threads),
+        row_with_fields,
+        redo=a.redo,
+        dry_run=a.dry_run,
+    )
     if a.dry_run:
         return 0
-    rows = {c: rows[c] for c in all_cases if c in rows}  # the table in the cases' order
     verdicts = []
     for name, needed in trends(a.quick).items():
         if all(c in rows for c in needed):
