@@ -17,9 +17,15 @@ The trends (what is asserted, and its tolerance):
   when a crack first reached down from the top;
 - ``drying-clock``: running the same four hours of drying over twice the mechanical time
   (duration 0.3 -> 0.6 s, a clock twice finer) moves the crack count and mean spacing of
-  the 100 mm bar by at most 10 %;
+  the 100 mm bar, each averaged over three strength fields (seeds 1, 2, 3), by at most
+  10 %; a single field's count is a random variable of about one crack in three there;
 - ``drying-thickness``: as for the prescribed ramp (scripts/validate.py, bar-thickness),
-  on the 100 mm bars: the count falls from 8 to 16 mm and the mean spacing grows.
+  on the 100 mm bars of 8, 12 and 16 mm: the count does not grow with the thickness and
+  falls from 8 to 16 mm, and the mean spacing grows from 8 to 16 mm.
+
+A case that has no folder in --out but a row in --previous (a results.json of this
+script, by default doc/data's latest) is taken from there, with the commit it ran on, so
+that a study can be completed case by case on another machine.
 
 Outputs in --out (default out/drying-study): one folder per case, ``results.json`` (rows,
 trends, commit), ``drying-study.md`` (the tables) and ``drying-curves.png``. Exits 1 when
@@ -44,18 +50,34 @@ validate = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(validate)
 
 RAMP_RESULTS = ROOT / "doc" / "data" / "validate-2026-12-16.json"
+PREVIOUS_RESULTS = ROOT / "doc" / "data" / "drying-study-2026-12-18.json"
+SEEDS = (1, 2, 3)  # the strength fields of the clock pair
 CLOCK_TOLERANCE = 0.10
 
 
 def cases() -> dict:
     """name -> (kind, options of scripts/werribee.py, in its units). The default bar, then
-    bars of 100 mm (what two cores afford for the clock and thickness pairs)."""
-    return {
+    bars of 100 mm (what two cores afford for the clock and thickness pairs); the clock
+    pair with each strength field of SEEDS."""
+    c = {
         "dry-h8": ("bar", {"thickness": 8, "drying": None}),
         "dry-h8-L100": ("bar", {"thickness": 8, "length": 100, "drying": None}),
         "dry-h8-L100-clock0.6": ("bar", {"thickness": 8, "length": 100, "duration": 0.6, "drying": None}),
+        "dry-h12-L100": ("bar", {"thickness": 12, "length": 100, "drying": None}),
         "dry-h16-L100": ("bar", {"thickness": 16, "length": 100, "drying": None}),
     }
+    for seed in SEEDS[1:]:
+        for name in ("dry-h8-L100", "dry-h8-L100-clock0.6"):
+            kind, opts = c[name]
+            c[f"{name}-seed{seed}"] = (kind, {**opts, "seed": seed})
+    return c
+
+
+def clock_cases(duration: str) -> list:
+    """The 100 mm bars of the clock pair at one mechanical time ('0.3' or '0.6'), one per
+    strength field."""
+    base = "dry-h8-L100" if duration == "0.3" else "dry-h8-L100-clock0.6"
+    return [base] + [f"{base}-seed{s}" for s in SEEDS[1:]]
 
 
 def command(yade, opts, folder, threads):
@@ -116,10 +138,30 @@ def check(name: str, rows: dict, needed: list) -> dict:
         return {"trend": name, "cases": needed, "passed": ok, "what": "crack depth from the top, when "
                 "a crack first reaches down from it -> its largest: " + ", ".join(parts), "values": values}
     if name == "drying-clock":
-        v = validate.check("rate", rows, needed)
-        v["trend"] = name
-        v["what"] = v["what"].replace("ramp", "mechanical time of the drying")
-        return v
+        means, values = {}, {}
+        for duration in ("0.3", "0.6"):
+            rs = [rows[c] for c in clock_cases(duration)]
+            counts = [r["transverse_cracks"] for r in rs]
+            spacings = [r["transverse_spacing_mm"] for r in rs if r["transverse_spacing_mm"] is not None]
+            first = [r["drying"]["first_crack_drying_time_h"] for r in rs]
+            means[duration] = (
+                sum(counts) / len(counts),
+                sum(spacings) / len(spacings) if spacings else None,
+            )
+            values[duration] = {"counts": counts, "spacings_mm": spacings, "first_crack_h": first}
+        (n1, s1), (n2, s2) = means["0.3"], means["0.6"]
+        dn = abs(n2 - n1) / n1 if n1 else None
+        ds = abs(s2 - s1) / s1 if s1 and s2 else None
+        ok = dn is not None and ds is not None and dn <= CLOCK_TOLERANCE and ds <= CLOCK_TOLERANCE
+        pct = validate._pct
+        fields = ", ".join(map(str, SEEDS))
+        what = (
+            f"mechanical time of the drying 0.3 -> 0.6 s, strength fields {fields}: counts "
+            f"{values['0.3']['counts']} -> {values['0.6']['counts']}, mean {n1:.2f} -> {n2:.2f} ({pct(dn)}); "
+            f"mean spacing {_num(s1)} -> {_num(s2)} mm ({pct(ds)}); tolerance {CLOCK_TOLERANCE:.0%}"
+        )
+        values["count_change"], values["spacing_change"] = dn, ds
+        return {"trend": name, "cases": needed, "passed": ok, "what": what, "values": values}
     if name == "drying-thickness":
         v = validate.check("bar-thickness", rows, needed)
         v["trend"] = name
@@ -131,9 +173,25 @@ def trends() -> dict:
     return {
         "drying-top-first": ["dry-h8", "dry-h8-L100", "dry-h16-L100"],
         "drying-deepening": ["dry-h8", "dry-h8-L100", "dry-h16-L100"],
-        "drying-clock": ["dry-h8-L100", "dry-h8-L100-clock0.6"],
-        "drying-thickness": ["dry-h8-L100", "dry-h16-L100"],
+        "drying-clock": clock_cases("0.3") + clock_cases("0.6"),
+        "drying-thickness": ["dry-h8-L100", "dry-h12-L100", "dry-h16-L100"],
     }
+
+
+def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict:
+    """rows, completed by the rows of an earlier results.json for the cases that have none
+    (and did not fail now); each such row records the commit it came from."""
+    if not path.is_file():
+        return rows
+    data = json.loads(path.read_text())
+    earlier = {r["case"]: r for r in data["rows"]}
+    out = {}
+    for case in all_cases:
+        if case in rows:
+            out[case] = rows[case]
+        elif case in earlier and case not in failed:
+            out[case] = {**earlier[case], "from_results": data.get("commit")}
+    return out
 
 
 def ramp_rows(path: Path) -> tuple:
@@ -156,9 +214,15 @@ def _num(v, fmt="{:.1f}"):
 
 
 def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> str:
+    earlier = sorted({r["from_results"] for r in rows.values() if r.get("from_results")})
     lines = [
         f"Cases and trends of `scripts/drying_study.py`, commit {head}; the prescribed ramp from "
-        f"`scripts/validate.py` at commit {ramp_commit}.",
+        f"`scripts/validate.py` at commit {ramp_commit}."
+        + (
+            f" The rows marked * are those of the earlier study of commit {', '.join(earlier)}."
+            if earlier
+            else ""
+        ),
         "",
         "| bar (thickness x length) | loading | count | mean spacing [mm] | CIF "
         "| first crack: mean GWC [%] / drying [h] / depth [mm] "
@@ -169,8 +233,11 @@ def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> 
     for case, r in rows.items():
         d = r["drying"]
         faces = d["crack_face_area_m2"] / d["drying_surface_m2"] if d["drying_surface_m2"] else None
+        seed = (r.get("options") or {}).get("seed", 1)
+        field = f", field {seed}" if seed != 1 else ""
+        mark = "*" if r.get("from_results") else ""
         lines.append(
-            f"| {_bar(r)} | drying, {r['duration_s']:g} s | {r['transverse_cracks']} "
+            f"| {_bar(r)}{mark} | drying, {r['duration_s']:g} s{field} | {r['transverse_cracks']} "
             f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} "
             f"| {_num(d['first_crack_gwc_pct'], '{:.2f}')} / "
             f"{_num(d['first_crack_drying_time_h'], '{:.2f}')} / {_num(d['first_crack_depth_mm'])} "
@@ -220,6 +287,12 @@ def argument_parser():
     p.add_argument("--threads", type=int, default=2, help="threads of each case (default 2)")
     p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
     p.add_argument("--ramp-results", default=str(RAMP_RESULTS), help="validate.py results of the ramp bars")
+    p.add_argument(
+        "--previous",
+        default=str(PREVIOUS_RESULTS),
+        help="results.json of an earlier study: the rows of cases with no folder in --out "
+        "(default %(default)s)",
+    )
     p.add_argument("--dry-run", action="store_true", help="print the commands only")
     return p
 
@@ -245,6 +318,7 @@ def main(argv=None) -> int:
     )
     if a.dry_run:
         return 0
+    rows = with_previous(rows, all_cases, Path(a.previous), failed)
     ramp, ramp_commit = ramp_rows(Path(a.ramp_results))
     verdicts = [check(n, rows, need) for n, need in trends().items() if all(c in rows for c in need)]
     out.mkdir(parents=True, exist_ok=True)

@@ -42,3 +42,61 @@ def test_the_cracks_must_deepen_and_never_close_up():
     assert not study.check("drying-deepening", rows, CASES)["passed"]
     rows["dry-h16-L100"] = row(None, [0, 0, 0, 0, 0])  # no crack at the top
     assert not study.check("drying-deepening", rows, CASES)["passed"]
+
+
+def clock_row(count, spacing, first_h=0.12):
+    return {
+        "transverse_cracks": count,
+        "transverse_spacing_mm": spacing,
+        "drying": {"first_crack_drying_time_h": first_h},
+    }
+
+
+def test_the_clock_is_judged_on_the_mean_over_the_strength_fields():
+    fast, slow = study.clock_cases("0.3"), study.clock_cases("0.6")
+    assert len(fast) == len(slow) == len(study.SEEDS) == 3
+    # one field loses a crack, another gains one: the means agree, the trend passes
+    rows = dict(zip(fast, [clock_row(3, 24.0), clock_row(2, 30.0), clock_row(3, 25.0)]))
+    rows.update(zip(slow, [clock_row(2, 28.0), clock_row(3, 26.0), clock_row(3, 25.0)]))
+    v = study.check("drying-clock", rows, fast + slow)
+    assert v["passed"]
+    assert v["values"]["count_change"] == 0.0
+    assert abs(v["values"]["spacing_change"]) < 1e-12
+    # every field loses a crack: the mean count falls from 8/3 to 5/3, by 3/8, beyond 10 %
+    rows.update(zip(slow, [clock_row(2, 28.0), clock_row(1, 30.0), clock_row(2, 25.0)]))
+    v = study.check("drying-clock", rows, fast + slow)
+    assert not v["passed"]
+    assert abs(v["values"]["count_change"] - 3 / 8) < 1e-12
+    # the counts agree, the mean spacing grows by 12 % (79 -> 88.48 mm over three): fails
+    rows.update(zip(slow, [clock_row(3, 27.0), clock_row(2, 33.6), clock_row(3, 27.88)]))
+    v = study.check("drying-clock", rows, fast + slow)
+    assert not v["passed"] and abs(v["values"]["spacing_change"] - 0.12) < 1e-9
+
+
+def test_the_thickness_trend_takes_the_three_bars():
+    need = study.trends()["drying-thickness"]
+    assert need == ["dry-h8-L100", "dry-h12-L100", "dry-h16-L100"]
+    counts, spacings = (3, 3, 2), (24, 30, 37)
+    rows = {
+        c: {"thickness_mm": h, "transverse_cracks": n, "transverse_spacing_mm": x}
+        for c, h, n, x in zip(need, (8.0, 12.0, 16.0), counts, spacings)
+    }
+    assert study.check("drying-thickness", rows, need)["passed"]
+    rows["dry-h12-L100"]["transverse_cracks"] = 4  # more cracks in the 12 mm bar than in the 8 mm one
+    assert not study.check("drying-thickness", rows, need)["passed"]
+
+
+def test_cases_without_a_folder_come_from_the_earlier_study(tmp_path):
+    import json
+
+    earlier = tmp_path / "earlier.json"
+    previous = [{"case": "dry-h8", "x": 1}, {"case": "dry-h12-L100", "x": 2}]
+    earlier.write_text(json.dumps({"commit": "abc1234", "rows": previous}))
+    cases = study.cases()
+    now = {"dry-h12-L100": {"case": "dry-h12-L100", "x": 3}}
+    rows = study.with_previous(now, cases, earlier, failed=[])
+    assert rows["dry-h12-L100"] == {"case": "dry-h12-L100", "x": 3}  # this run's row wins
+    assert rows["dry-h8"] == {"case": "dry-h8", "x": 1, "from_results": "abc1234"}
+    assert list(rows) == [c for c in cases if c in rows]  # in the cases' order
+    # a case that failed now is not replaced by its earlier row
+    assert "dry-h8" not in study.with_previous(now, cases, earlier, failed=["dry-h8"])
