@@ -1,7 +1,7 @@
 """The drying study: Werribee bars dried from the top (``scripts/werribee.py --drying``),
 against the same bars under the prescribed shrinkage ramp.
 
-    yade -n -x scripts/drying_study.py                 # four bars (hours on two cores)
+    yade -n -x scripts/drying_study.py                 # every case (hours on two cores)
     yade -n -x scripts/drying_study.py --cases dry-h8  # one of them
 
 Each case runs scripts/werribee.py --drying in a child YADE (as scripts/validate.py does;
@@ -11,7 +11,8 @@ ramp bars of the same thicknesses are read from a results.json of scripts/valida
 
 The trends (what is asserted, and its tolerance):
 
-- ``drying-top-first``: in every drying bar the first crack opens in the top layer;
+- ``drying-top-first``: in every drying bar and disc the first crack opens in the top
+  layer;
 - ``drying-deepening``: the cracks start at the top and deepen as the bar dries: the
   crack depth from the top never decreases over the history, and ends deeper than it was
   when a crack first reached down from the top;
@@ -20,8 +21,12 @@ The trends (what is asserted, and its tolerance):
   the 100 mm bar, each averaged over three strength fields (seeds 1, 2, 3), by at most
   10 %; a single field's count is a random variable of about one crack in three there;
 - ``drying-thickness``: as for the prescribed ramp (scripts/validate.py, bar-thickness),
-  on the 100 mm bars of 8, 12 and 16 mm: the count does not grow with the thickness and
-  falls from 8 to 16 mm, and the mean spacing grows from 8 to 16 mm.
+  on the 250 mm bars of 8, 12 and 16 mm: the count does not grow with the thickness and
+  falls from 8 to 16 mm, and the mean spacing grows from 8 to 16 mm;
+  ``drying-thickness-L100`` the same on the 100 mm bars;
+- ``drying-disc-thickness``: as for the prescribed ramp (disc-thickness), on the discs of
+  4, 8 and 16 mm dried from the top: the crack length per area and the CIF fall with the
+  thickness, none is zero.
 
 A case that has no folder in --out but a row in --previous (a results.json of this
 script, by default doc/data's latest) is taken from there, with the commit it ran on, so
@@ -61,6 +66,8 @@ def cases() -> dict:
     pair with each strength field of SEEDS."""
     c = {
         "dry-h8": ("bar", {"thickness": 8, "drying": None}),
+        "dry-h12": ("bar", {"thickness": 12, "drying": None}),
+        "dry-h16": ("bar", {"thickness": 16, "drying": None}),
         "dry-h8-L100": ("bar", {"thickness": 8, "length": 100, "drying": None}),
         "dry-h8-L100-clock0.6": ("bar", {"thickness": 8, "length": 100, "duration": 0.6, "drying": None}),
         "dry-h12-L100": ("bar", {"thickness": 12, "length": 100, "drying": None}),
@@ -70,6 +77,7 @@ def cases() -> dict:
         for name in ("dry-h8-L100", "dry-h8-L100-clock0.6"):
             kind, opts = c[name]
             c[f"{name}-seed{seed}"] = (kind, {**opts, "seed": seed})
+    c.update({f"dry-disc-h{h}": ("disc", {"thickness": h, "drying": None}) for h in (4, 8, 16)})
     return c
 
 
@@ -80,16 +88,16 @@ def clock_cases(duration: str) -> list:
     return [base] + [f"{base}-seed{s}" for s in SEEDS[1:]]
 
 
-def command(yade, opts, folder, threads):
+def command(yade, kind, opts, folder, threads):
     """The child command of a case; a None option is a flag."""
     flags = [k for k, v in opts.items() if v is None]
-    cmd = validate.command(yade, "bar", {k: v for k, v in opts.items() if v is not None}, folder, threads)
+    cmd = validate.command(yade, kind, {k: v for k, v in opts.items() if v is not None}, folder, threads)
     return cmd + [f"--{k}" for k in flags]
 
 
-def drying_row(case, opts, folder: Path) -> dict:
+def drying_row(case, kind, opts, folder: Path) -> dict:
     """The validation row of a case, with its drying measures and history."""
-    r = validate.row_with_fields(case, "bar", {k: v for k, v in opts.items() if v is not None}, folder)
+    r = validate.row_with_fields(case, kind, {k: v for k, v in opts.items() if v is not None}, folder)
     summ = json.loads((folder / "summary.json").read_text())
     d = summ["drying"]
     cols = summ["sph"]["history_columns"]
@@ -162,19 +170,27 @@ def check(name: str, rows: dict, needed: list) -> dict:
         )
         values["count_change"], values["spacing_change"] = dn, ds
         return {"trend": name, "cases": needed, "passed": ok, "what": what, "values": values}
-    if name == "drying-thickness":
-        v = validate.check("bar-thickness", rows, needed)
+    if name in ("drying-thickness", "drying-thickness-L100", "drying-disc-thickness"):
+        ramp_trend = "disc-thickness" if name == "drying-disc-thickness" else "bar-thickness"
+        v = validate.check(ramp_trend, rows, needed)
         v["trend"] = name
         return v
     raise ValueError(f"unknown trend {name!r}")
 
 
+BARS = ["dry-h8", "dry-h12", "dry-h16"]
+BARS_L100 = ["dry-h8-L100", "dry-h12-L100", "dry-h16-L100"]
+DISCS = ["dry-disc-h4", "dry-disc-h8", "dry-disc-h16"]
+
+
 def trends() -> dict:
     return {
-        "drying-top-first": ["dry-h8", "dry-h8-L100", "dry-h16-L100"],
-        "drying-deepening": ["dry-h8", "dry-h8-L100", "dry-h16-L100"],
+        "drying-top-first": BARS + BARS_L100 + DISCS,
+        "drying-deepening": BARS + BARS_L100,
         "drying-clock": clock_cases("0.3") + clock_cases("0.6"),
-        "drying-thickness": ["dry-h8-L100", "dry-h12-L100", "dry-h16-L100"],
+        "drying-thickness": BARS,
+        "drying-thickness-L100": BARS_L100,
+        "drying-disc-thickness": DISCS,
     }
 
 
@@ -200,12 +216,14 @@ def ramp_rows(path: Path) -> tuple:
     if not path.is_file():
         return {}, None
     data = json.loads(path.read_text())
-    keep = ("bar-h8", "bar-h12", "bar-h16", "bar-h8-L100")
+    keep = ("bar-h8", "bar-h12", "bar-h16", "bar-h8-L100", "disc-h4", "disc-h8", "disc-h16")
     rows = {r["case"]: r for r in data["rows"] if r["case"] in keep}
     return rows, data.get("commit")
 
 
 def _bar(r) -> str:
+    if r.get("kind") == "disc":
+        return f"disc, {r['thickness_mm']:g} mm thick"
     return f"{r['thickness_mm']:g} x {float((r.get('options') or {}).get('length', 250)):g} mm"
 
 
@@ -311,8 +329,8 @@ def main(argv=None) -> int:
         all_cases,
         wanted,
         out,
-        lambda kind, opts, folder: command(yade, opts, folder, a.threads),
-        lambda case, kind, opts, folder: drying_row(case, opts, folder),
+        lambda kind, opts, folder: command(yade, kind, opts, folder, a.threads),
+        lambda case, kind, opts, folder: drying_row(case, kind, opts, folder),
         redo=a.redo,
         dry_run=a.dry_run,
     )

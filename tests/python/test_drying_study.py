@@ -74,7 +74,8 @@ def test_the_clock_is_judged_on_the_mean_over_the_strength_fields():
 
 
 def test_the_thickness_trend_takes_the_three_bars():
-    need = study.trends()["drying-thickness"]
+    assert study.trends()["drying-thickness"] == ["dry-h8", "dry-h12", "dry-h16"]
+    need = study.trends()["drying-thickness-L100"]
     assert need == ["dry-h8-L100", "dry-h12-L100", "dry-h16-L100"]
     counts, spacings = (3, 3, 2), (24, 30, 37)
     rows = {
