@@ -444,13 +444,6 @@ void SphStressEngine::velocityGradients(int threads) {
     }
 }
 
-// The corrected gradient weight of a neighbour at offset d (= x_j - x_k) in particle k's
-// velocity gradient, g = grad_k W_kj: second order where k's support is cut, Bonet-Lok
-// (or none) elsewhere.
-Vector3r SphStressEngine::gradientWeight(long k, const Vector3r& g, const Vector3r& d) const {
-    return quadratic_[k] ? Vector3r(hmsph::quadratic_gradient(rows_[k], g, d)) : Vector3r(sides_[k].correction * g);
-}
-
 namespace {
 // The crack's energy per unit crack area: work of the traction on the jump (trapezoidal
 // rule), less what the crack still stores, 1/2 t.(u - u_p). t0, u0: traction and jump

@@ -154,7 +154,12 @@ private:
     static constexpr Real kCutSupport = 0.02;
     std::vector<char> quadratic_;
     std::vector<hmsph::Matrix39> rows_;
-    Vector3r gradientWeight(long k, const Vector3r& g, const Vector3r& d) const;
+    // The corrected gradient weight of a neighbour at offset d (= x_j - x_k) in particle k's
+    // velocity gradient, g = grad_k W_kj: second order where k's support is cut, Bonet-Lok
+    // (or none) elsewhere.
+    Vector3r gradientWeight(long k, const Vector3r& g, const Vector3r& d) const {
+        return quadratic_[k] ? Vector3r(hmsph::quadratic_gradient(rows_[k], g, d)) : Vector3r(sides_[k].correction * g);
+    }
     std::vector<char> fractured_;           // particles that fractured fully in this step
     std::vector<Vector3r> fractureNormals_; // and the normals of their cracks
 

@@ -13,8 +13,6 @@ namespace hmsph {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 void require_positive(const char* name, double value) {
     if (!(value > 0.0) || !std::isfinite(value)) {
         std::ostringstream msg;
@@ -31,58 +29,10 @@ double smoothing_length(double ratio, double spacing) {
     return ratio * spacing;
 }
 
-Kernel::Kernel(KernelType type, double h) : type_(type), h_(h) {
-    require_positive("smoothing length h [m]", h);
-    inv_h_ = 1.0 / h;
-    const double norm = (type == KernelType::CubicSpline) ? 1.0 / kPi : 21.0 / (16.0 * kPi);
-    value_factor_ = norm * inv_h_ * inv_h_ * inv_h_;
-    derivative_factor_ = value_factor_ * inv_h_;
-}
-
-double Kernel::value(double r) const {
-    const double q = r * inv_h_;
-    if (q >= 2.0) return 0.0;
-    if (type_ == KernelType::CubicSpline) {
-        if (q < 1.0) return value_factor_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-        const double a = 2.0 - q;
-        return value_factor_ * 0.25 * a * a * a;
-    }
-    // Wendland C2: (1 - q/2)^4 (2q + 1)
-    const double a = 1.0 - 0.5 * q;
-    const double a2 = a * a;
-    return value_factor_ * a2 * a2 * (2.0 * q + 1.0);
-}
-
-double Kernel::derivative(double r) const {
-    const double q = r * inv_h_;
-    if (q >= 2.0) return 0.0;
-    if (type_ == KernelType::CubicSpline) {
-        if (q < 1.0) return derivative_factor_ * (-3.0 * q + 2.25 * q * q);
-        const double a = 2.0 - q;
-        return derivative_factor_ * (-0.75 * a * a);
-    }
-    const double a = 1.0 - 0.5 * q;
-    return derivative_factor_ * (-5.0 * q * a * a * a);
-}
-
-Vector3 Kernel::gradient(const Vector3& r_ij) const {
-    const double r = r_ij.norm();
-    const double q = r * inv_h_;
-    if (q >= 2.0) return Vector3::Zero();
-    // grad = (dW/dr / r) r_ij, with (dW/dr)/r = derivative_factor / h * (f'(q)/q): no 1/r.
-    double fq_over_q;
-    if (type_ == KernelType::CubicSpline) {
-        if (q < 1.0) {
-            fq_over_q = -3.0 + 2.25 * q;
-        } else {
-            const double a = 2.0 - q;
-            fq_over_q = -0.75 * a * a / q;
-        }
-    } else {
-        const double a = 1.0 - 0.5 * q;
-        fq_over_q = -5.0 * a * a * a;
-    }
-    return (derivative_factor_ * inv_h_ * fq_over_q) * r_ij;
+void Kernel::invalid_smoothing_length(double h) {
+    std::ostringstream msg;
+    msg << "smoothing length h [m] must be positive and finite, got " << h;
+    throw std::invalid_argument(msg.str());
 }
 
 Matrix3 correction_matrix(const Matrix3& moment, bool* applied, double max_condition) {

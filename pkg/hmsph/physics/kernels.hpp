@@ -9,6 +9,8 @@
 
 #include "hmsph/physics/types.hpp"
 
+#include <cmath>
+
 namespace hmsph {
 
 enum class KernelType {
@@ -38,12 +40,71 @@ public:
     Vector3 gradient(const Vector3& r_ij) const;
 
 private:
+    [[noreturn]] static void invalid_smoothing_length(double h);
     KernelType type_;
     double h_;
     double inv_h_;
     double value_factor_;      // normalisation / h^3
     double derivative_factor_; // normalisation / h^4
 };
+
+// Defined here, inline: the pair loops call them for every pair and step.
+
+constexpr double kKernelPi = 3.14159265358979323846;
+
+inline Kernel::Kernel(KernelType type, double h) : type_(type), h_(h) {
+    if (!(h > 0.0) || !std::isfinite(h)) invalid_smoothing_length(h);
+    inv_h_ = 1.0 / h;
+    const double norm = (type == KernelType::CubicSpline) ? 1.0 / kKernelPi : 21.0 / (16.0 * kKernelPi);
+    value_factor_ = norm * inv_h_ * inv_h_ * inv_h_;
+    derivative_factor_ = value_factor_ * inv_h_;
+}
+
+inline double Kernel::value(double r) const {
+    const double q = r * inv_h_;
+    if (q >= 2.0) return 0.0;
+    if (type_ == KernelType::CubicSpline) {
+        if (q < 1.0) return value_factor_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+        const double a = 2.0 - q;
+        return value_factor_ * 0.25 * a * a * a;
+    }
+    // Wendland C2: (1 - q/2)^4 (2q + 1)
+    const double a = 1.0 - 0.5 * q;
+    const double a2 = a * a;
+    return value_factor_ * a2 * a2 * (2.0 * q + 1.0);
+}
+
+inline double Kernel::derivative(double r) const {
+    const double q = r * inv_h_;
+    if (q >= 2.0) return 0.0;
+    if (type_ == KernelType::CubicSpline) {
+        if (q < 1.0) return derivative_factor_ * (-3.0 * q + 2.25 * q * q);
+        const double a = 2.0 - q;
+        return derivative_factor_ * (-0.75 * a * a);
+    }
+    const double a = 1.0 - 0.5 * q;
+    return derivative_factor_ * (-5.0 * q * a * a * a);
+}
+
+inline Vector3 Kernel::gradient(const Vector3& r_ij) const {
+    const double r = r_ij.norm();
+    const double q = r * inv_h_;
+    if (q >= 2.0) return Vector3::Zero();
+    // grad = (dW/dr / r) r_ij, with (dW/dr)/r = derivative_factor / h * (f'(q)/q): no 1/r.
+    double fq_over_q;
+    if (type_ == KernelType::CubicSpline) {
+        if (q < 1.0) {
+            fq_over_q = -3.0 + 2.25 * q;
+        } else {
+            const double a = 2.0 - q;
+            fq_over_q = -0.75 * a * a / q;
+        }
+    } else {
+        const double a = 1.0 - 0.5 * q;
+        fq_over_q = -5.0 * a * a * a;
+    }
+    return (derivative_factor_ * inv_h_ * fq_over_q) * r_ij;
+}
 
 // ---------------------------------------------------------------------------------------
 // Kernel-gradient correction (Bonet & Lok 1999).
