@@ -103,6 +103,7 @@ def drying_row(case, kind, opts, folder: Path) -> dict:
     cols = summ["sph"]["history_columns"]
     hist = summ["sph"]["history"]
     r["drying"] = d
+    r["crack_positions_mm"] = [1e3 * x for x in summ["measures"].get("transverse_crack_positions_m") or []]
     r["history"] = {name: [row[k] for row in hist] for k, name in enumerate(cols)}
     return r
 
@@ -169,6 +170,19 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"mean spacing {_num(s1)} -> {_num(s2)} mm ({pct(ds)}); tolerance {CLOCK_TOLERANCE:.0%}"
         )
         values["count_change"], values["spacing_change"] = dn, ds
+        # where the cracks are, field by field (reported, not asserted): the finer clock's
+        # cracks within 1.5 spacings of one of the coarser clock's
+        places = []
+        for fast, slow in zip(clock_cases("0.3"), clock_cases("0.6")):
+            a, b = rows[fast].get("crack_positions_mm"), rows[slow].get("crack_positions_mm")
+            if a is None or b is None:
+                continue
+            near = 1.5 * rows[fast]["spacing_mm"]
+            matched = sum(1 for x in b if any(abs(x - y) <= near for y in a))
+            places.append(f"{_fmt_mm(a)} -> {_fmt_mm(b)} mm ({matched} of {len(b)} within {near:g} mm)")
+        values["places"] = places
+        if places:
+            what += "; crack places " + ", ".join(places)
         return {"trend": name, "cases": needed, "passed": ok, "what": what, "values": values}
     if name in ("drying-thickness", "drying-thickness-L100", "drying-disc-thickness"):
         ramp_trend = "disc-thickness" if name == "drying-disc-thickness" else "bar-thickness"
@@ -225,6 +239,10 @@ def _bar(r) -> str:
     if r.get("kind") == "disc":
         return f"disc, {r['thickness_mm']:g} mm thick"
     return f"{r['thickness_mm']:g} x {float((r.get('options') or {}).get('length', 250)):g} mm"
+
+
+def _fmt_mm(xs) -> str:
+    return "[" + ", ".join(f"{x:.0f}" for x in xs) + "]"
 
 
 def _num(v, fmt="{:.1f}"):

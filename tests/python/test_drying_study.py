@@ -101,3 +101,12 @@ def test_cases_without_a_folder_come_from_the_earlier_study(tmp_path):
     assert list(rows) == [c for c in cases if c in rows]  # in the cases' order
     # a case that failed now is not replaced by its earlier row
     assert "dry-h8" not in study.with_previous(now, cases, earlier, failed=["dry-h8"])
+
+
+def test_the_clock_reports_which_cracks_of_the_finer_clock_sit_where_the_coarser_clock_s_do():
+    fast, slow = study.clock_cases("0.3"), study.clock_cases("0.6")
+    rows = {c: {**clock_row(2, 30.0), "spacing_mm": 2.0} for c in fast + slow}
+    rows[fast[0]]["crack_positions_mm"] = [30.0, 61.0]
+    rows[slow[0]]["crack_positions_mm"] = [32.5, 70.0]  # 2.5 mm from one (within 3 mm), 9 mm from the other
+    v = study.check("drying-clock", rows, fast + slow)
+    assert v["values"]["places"] == ["[30, 61] -> [32, 70] mm (1 of 2 within 3 mm)"]
