@@ -17,9 +17,12 @@ The trends (what is asserted, and its tolerance):
   crack depth from the top never decreases over the history, and ends deeper than it was
   when a crack first reached down from the top;
 - ``drying-clock``: running the same four hours of drying over twice the mechanical time
-  (duration 0.3 -> 0.6 s, a clock twice finer) moves the crack count and mean spacing of
-  the 100 mm bar, each averaged over three strength fields (seeds 1, 2, 3), by at most
-  10 %; a single field's count is a random variable of about one crack in three there;
+  (duration 0.3 -> 0.6 s, a clock twice finer) leaves the cracks of the 100 mm bar where
+  they were, for each of three strength fields (seeds 1, 2, 3): every crack of the finer
+  clock lies within 1.5 particle spacings of one of the coarser clock's, the count over
+  the three fields changes by at most one crack, and the mean spacing by at most 10 %.
+  A count is an integer of two or three per field here: one crack, the smallest change
+  it can show, is 14 % of the seven or so of the three fields;
 - ``drying-thickness``: as for the prescribed ramp (scripts/validate.py, bar-thickness),
   on the 250 mm bars of 8, 12 and 16 mm: the count does not grow with the thickness and
   falls from 8 to 16 mm, and the mean spacing grows from 8 to 16 mm;
@@ -57,7 +60,8 @@ _spec.loader.exec_module(validate)
 RAMP_RESULTS = ROOT / "doc" / "data" / "validate-2026-12-16.json"
 PREVIOUS_RESULTS = ROOT / "doc" / "data" / "drying-study-2026-12-18.json"
 SEEDS = (1, 2, 3)  # the strength fields of the clock pair
-CLOCK_TOLERANCE = 0.10
+CLOCK_TOLERANCE = 0.10  # on the mean spacing
+CLOCK_COUNT_TOLERANCE = 1  # crack, on the count over the fields
 
 
 def cases() -> dict:
@@ -147,42 +151,49 @@ def check(name: str, rows: dict, needed: list) -> dict:
         return {"trend": name, "cases": needed, "passed": ok, "what": "crack depth from the top, when "
                 "a crack first reaches down from it -> its largest: " + ", ".join(parts), "values": values}
     if name == "drying-clock":
-        means, values = {}, {}
+        per = {}
         for duration in ("0.3", "0.6"):
             rs = [rows[c] for c in clock_cases(duration)]
-            counts = [r["transverse_cracks"] for r in rs]
             spacings = [r["transverse_spacing_mm"] for r in rs if r["transverse_spacing_mm"] is not None]
-            first = [r["drying"]["first_crack_drying_time_h"] for r in rs]
-            means[duration] = (
-                sum(counts) / len(counts),
-                sum(spacings) / len(spacings) if spacings else None,
-            )
-            values[duration] = {"counts": counts, "spacings_mm": spacings, "first_crack_h": first}
-        (n1, s1), (n2, s2) = means["0.3"], means["0.6"]
+            per[duration] = {
+                "counts": [r["transverse_cracks"] for r in rs],
+                "mean_spacing_mm": sum(spacings) / len(spacings) if spacings else None,
+                "first_crack_h": [r["drying"]["first_crack_drying_time_h"] for r in rs],
+            }
+        n1, n2 = sum(per["0.3"]["counts"]), sum(per["0.6"]["counts"])
+        s1, s2 = per["0.3"]["mean_spacing_mm"], per["0.6"]["mean_spacing_mm"]
         dn = abs(n2 - n1) / n1 if n1 else None
         ds = abs(s2 - s1) / s1 if s1 and s2 else None
-        ok = dn is not None and ds is not None and dn <= CLOCK_TOLERANCE and ds <= CLOCK_TOLERANCE
+        # where the cracks are, field by field: the finer clock's cracks within 1.5
+        # spacings of one of the coarser clock's
+        places, placed = [], True
+        for fast, slow in zip(clock_cases("0.3"), clock_cases("0.6")):
+            a, b = rows[fast].get("crack_positions_mm"), rows[slow].get("crack_positions_mm")
+            if a is None or b is None:
+                placed = False
+                places.append(f"{fast}: crack places not recorded")
+                continue
+            near = 1.5 * rows[fast]["spacing_mm"]
+            matched = sum(1 for x in b if any(abs(x - y) <= near for y in a))
+            placed = placed and matched == len(b)
+            places.append(f"{_fmt_mm(a)} -> {_fmt_mm(b)} mm ({matched} of {len(b)} within {near:g} mm)")
+        ok = (
+            n1 > 0
+            and abs(n2 - n1) <= CLOCK_COUNT_TOLERANCE
+            and ds is not None
+            and ds <= CLOCK_TOLERANCE
+            and placed
+        )
         pct = validate._pct
         fields = ", ".join(map(str, SEEDS))
         what = (
             f"mechanical time of the drying 0.3 -> 0.6 s, strength fields {fields}: counts "
-            f"{values['0.3']['counts']} -> {values['0.6']['counts']}, mean {n1:.2f} -> {n2:.2f} ({pct(dn)}); "
-            f"mean spacing {_num(s1)} -> {_num(s2)} mm ({pct(ds)}); tolerance {CLOCK_TOLERANCE:.0%}"
+            f"{per['0.3']['counts']} -> {per['0.6']['counts']}, {n1} -> {n2} cracks in all ({pct(dn)}; "
+            f"tolerance {CLOCK_COUNT_TOLERANCE} crack); mean spacing {_num(s1)} -> {_num(s2)} mm ({pct(ds)}; "
+            f"tolerance {CLOCK_TOLERANCE:.0%}); crack places (every crack of the finer clock where one "
+            f"of the coarser's is) " + ", ".join(places)
         )
-        values["count_change"], values["spacing_change"] = dn, ds
-        # where the cracks are, field by field (reported, not asserted): the finer clock's
-        # cracks within 1.5 spacings of one of the coarser clock's
-        places = []
-        for fast, slow in zip(clock_cases("0.3"), clock_cases("0.6")):
-            a, b = rows[fast].get("crack_positions_mm"), rows[slow].get("crack_positions_mm")
-            if a is None or b is None:
-                continue
-            near = 1.5 * rows[fast]["spacing_mm"]
-            matched = sum(1 for x in b if any(abs(x - y) <= near for y in a))
-            places.append(f"{_fmt_mm(a)} -> {_fmt_mm(b)} mm ({matched} of {len(b)} within {near:g} mm)")
-        values["places"] = places
-        if places:
-            what += "; crack places " + ", ".join(places)
+        values = {**per, "count_change": dn, "spacing_change": ds, "places": places, "placed": placed}
         return {"trend": name, "cases": needed, "passed": ok, "what": what, "values": values}
     if name in ("drying-thickness", "drying-thickness-L100", "drying-disc-thickness"):
         ramp_trend = "disc-thickness" if name == "drying-disc-thickness" else "bar-thickness"

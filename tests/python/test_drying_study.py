@@ -44,33 +44,51 @@ def test_the_cracks_must_deepen_and_never_close_up():
     assert not study.check("drying-deepening", rows, CASES)["passed"]
 
 
-def clock_row(count, spacing, first_h=0.12):
+def clock_row(count, spacing, places=None, first_h=0.12):
+    places = [20.0 * (k + 1) for k in range(count)] if places is None else places
     return {
         "transverse_cracks": count,
         "transverse_spacing_mm": spacing,
+        "spacing_mm": 2.0,
+        "crack_positions_mm": places,
         "drying": {"first_crack_drying_time_h": first_h},
     }
 
 
-def test_the_clock_is_judged_on_the_mean_over_the_strength_fields():
-    fast, slow = study.clock_cases("0.3"), study.clock_cases("0.6")
-    assert len(fast) == len(slow) == len(study.SEEDS) == 3
-    # one field loses a crack, another gains one: the means agree, the trend passes
-    rows = dict(zip(fast, [clock_row(3, 24.0), clock_row(2, 30.0), clock_row(3, 25.0)]))
-    rows.update(zip(slow, [clock_row(2, 28.0), clock_row(3, 26.0), clock_row(3, 25.0)]))
-    v = study.check("drying-clock", rows, fast + slow)
-    assert v["passed"]
-    assert v["values"]["count_change"] == 0.0
-    assert abs(v["values"]["spacing_change"]) < 1e-12
-    # every field loses a crack: the mean count falls from 8/3 to 5/3, by 3/8, beyond 10 %
-    rows.update(zip(slow, [clock_row(2, 28.0), clock_row(1, 30.0), clock_row(2, 25.0)]))
-    v = study.check("drying-clock", rows, fast + slow)
-    assert not v["passed"]
-    assert abs(v["values"]["count_change"] - 3 / 8) < 1e-12
-    # the counts agree, the mean spacing grows by 12 % (79 -> 88.48 mm over three): fails
-    rows.update(zip(slow, [clock_row(3, 27.0), clock_row(2, 33.6), clock_row(3, 27.88)]))
-    v = study.check("drying-clock", rows, fast + slow)
+def clock_rows(fast_rows, slow_rows):
+    rows = dict(zip(study.clock_cases("0.3"), fast_rows))
+    rows.update(zip(study.clock_cases("0.6"), slow_rows))
+    return rows
+
+
+NEED = study.clock_cases("0.3") + study.clock_cases("0.6")
+
+
+def test_the_clock_keeps_the_cracks_where_they_were_within_one_crack_and_10_percent_of_spacing():
+    assert len(study.clock_cases("0.3")) == len(study.clock_cases("0.6")) == len(study.SEEDS) == 3
+    fast = [clock_row(3, 24.0), clock_row(2, 30.0), clock_row(2, 25.0)]
+    # one field loses a crack (7 -> 6), the spacing grows by 8 % (79/3 -> 85.32/3 mm)
+    slow = [clock_row(2, 27.0), clock_row(2, 31.32), clock_row(2, 27.0)]
+    v = study.check("drying-clock", clock_rows(fast, slow), NEED)
+    assert v["passed"], v["what"]
+    assert v["values"]["count_change"] == 1 / 7
+    assert abs(v["values"]["spacing_change"] - 0.08) < 1e-12
+    assert v["values"]["places"][0] == "[20, 40, 60] -> [20, 40] mm (2 of 2 within 3 mm)"
+
+
+def test_the_clock_fails_on_two_cracks_more_or_lost_a_spacing_beyond_10_percent_or_a_crack_elsewhere():
+    fast = [clock_row(3, 24.0), clock_row(2, 30.0), clock_row(2, 25.0)]
+    two_lost = [clock_row(2, 24.0), clock_row(1, 30.0), clock_row(2, 25.0)]
+    assert not study.check("drying-clock", clock_rows(fast, two_lost), NEED)["passed"]
+    wider = [clock_row(3, 27.0), clock_row(2, 33.6), clock_row(2, 27.88)]  # +12 % (79 -> 88.48 mm)
+    v = study.check("drying-clock", clock_rows(fast, wider), NEED)
     assert not v["passed"] and abs(v["values"]["spacing_change"] - 0.12) < 1e-9
+    moved = [clock_row(3, 24.0), clock_row(2, 30.0, places=[20.0, 43.5]), clock_row(2, 25.0)]  # 3.5 mm off
+    v = study.check("drying-clock", clock_rows(fast, moved), NEED)
+    assert not v["passed"] and "1 of 2 within 3 mm" in v["values"]["places"][1]
+    unknown = [clock_row(3, 24.0), clock_row(2, 30.0), {**clock_row(2, 25.0), "crack_positions_mm": None}]
+    v = study.check("drying-clock", clock_rows(fast, unknown), NEED)
+    assert not v["passed"] and "not recorded" in v["values"]["places"][2]
 
 
 def test_the_thickness_trend_takes_the_three_bars():
@@ -101,12 +119,3 @@ def test_cases_without_a_folder_come_from_the_earlier_study(tmp_path):
     assert list(rows) == [c for c in cases if c in rows]  # in the cases' order
     # a case that failed now is not replaced by its earlier row
     assert "dry-h8" not in study.with_previous(now, cases, earlier, failed=["dry-h8"])
-
-
-def test_the_clock_reports_which_cracks_of_the_finer_clock_sit_where_the_coarser_clock_s_do():
-    fast, slow = study.clock_cases("0.3"), study.clock_cases("0.6")
-    rows = {c: {**clock_row(2, 30.0), "spacing_mm": 2.0} for c in fast + slow}
-    rows[fast[0]]["crack_positions_mm"] = [30.0, 61.0]
-    rows[slow[0]]["crack_positions_mm"] = [32.5, 70.0]  # 2.5 mm from one (within 3 mm), 9 mm from the other
-    v = study.check("drying-clock", rows, fast + slow)
-    assert v["values"]["places"] == ["[30, 61] -> [32, 70] mm (1 of 2 within 3 mm)"]
