@@ -283,8 +283,9 @@ def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> 
         seed = (r.get("options") or {}).get("seed", 1)
         field = f", field {seed}" if seed != 1 else ""
         mark = "*" if r.get("from_results") else ""
+        count = _num(r["transverse_cracks"], "{}")
         lines.append(
-            f"| {_bar(r)}{mark} | drying, {r['duration_s']:g} s{field} | {r['transverse_cracks']} "
+            f"| {_bar(r)}{mark} | drying, {r['duration_s']:g} s{field} | {count} "
             f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} "
             f"| {_num(d['first_crack_gwc_pct'], '{:.2f}')} / "
             f"{_num(d['first_crack_drying_time_h'], '{:.2f}')} / {_num(d['first_crack_depth_mm'])} "
@@ -293,9 +294,10 @@ def markdown(rows: dict, ramp: dict, ramp_commit, verdicts: list, head: str) -> 
             f"| {d['final_crack_depth_mm']:.1f} | {1e3 * d['evaporated_kg']:.1f} | {_num(faces, '{:.2f}')} |"
         )
     for case, r in ramp.items():
+        loading = "prescribed ramp, top to bottom" if r.get("kind") == "disc" else "ramp to -5 %"
         lines.append(
-            f"| {_bar(r)} | ramp to -5 %, {r.get('duration_s', 0.3):g} s "
-            f"| {r['transverse_cracks']} "
+            f"| {_bar(r)} | {loading}, {r.get('duration_s', 0.3):g} s "
+            f"| {_num(r['transverse_cracks'], '{}')} "
             f"| {_num(r['transverse_spacing_mm'])} | {_num(r['cif'], '{:.3f}')} | - | - | - | - | - |"
         )
     lines += ["", "| trend | passed | what |", "|---|---|---|"]
