@@ -1,5 +1,6 @@
-"""The drying study: Werribee bars dried from the top (``scripts/werribee.py --drying``),
-against the same bars under the prescribed shrinkage ramp.
+"""The drying study: Werribee bars and discs dried from the top (``scripts/werribee.py
+--drying``, ``scripts/disc.py --drying``), against the same samples under the prescribed
+shrinkage ramp.
 
     yade -n -x scripts/drying_study.py                 # every case (hours on two cores)
     yade -n -x scripts/drying_study.py --cases dry-h8  # one of them
@@ -65,9 +66,10 @@ CLOCK_COUNT_TOLERANCE = 1  # crack, on the count over the fields
 
 
 def cases() -> dict:
-    """name -> (kind, options of scripts/werribee.py, in its units). The default bar, then
-    bars of 100 mm (what two cores afford for the clock and thickness pairs); the clock
-    pair with each strength field of SEEDS."""
+    """name -> (kind, options of scripts/werribee.py or disc.py, in their units). The bars
+    of 8, 12 and 16 mm at the default length; bars of 100 mm (what two cores afford for
+    the clock pair, which runs with each strength field of SEEDS); the discs of 4, 8 and
+    16 mm."""
     c = {
         "dry-h8": ("bar", {"thickness": 8, "drying": None}),
         "dry-h12": ("bar", {"thickness": 12, "drying": None}),
@@ -221,7 +223,8 @@ def trends() -> dict:
 
 def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict:
     """rows, completed by the rows of an earlier results.json for the cases that have none
-    (and did not fail now); each such row records the commit it came from."""
+    (and did not fail now); each such row records the commit it came from (that of the
+    study it was first run in, if that study's row said so already)."""
     if not path.is_file():
         return rows
     data = json.loads(path.read_text())
@@ -231,13 +234,14 @@ def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict
         if case in rows:
             out[case] = rows[case]
         elif case in earlier and case not in failed:
-            out[case] = {**earlier[case], "from_results": data.get("commit")}
+            first = earlier[case].get("from_results") or data.get("commit")
+            out[case] = {**earlier[case], "from_results": first}
     return out
 
 
 def ramp_rows(path: Path) -> tuple:
-    """The prescribed-ramp bars of 8, 12 and 16 mm from a validate.py results.json, and
-    its commit."""
+    """The prescribed-ramp bars of 8, 12 and 16 mm (and the 100 mm one) and discs of 4, 8
+    and 16 mm from a validate.py results.json, and its commit."""
     if not path.is_file():
         return {}, None
     data = json.loads(path.read_text())

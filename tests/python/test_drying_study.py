@@ -117,5 +117,9 @@ def test_cases_without_a_folder_come_from_the_earlier_study(tmp_path):
     assert rows["dry-h12-L100"] == {"case": "dry-h12-L100", "x": 3}  # this run's row wins
     assert rows["dry-h8"] == {"case": "dry-h8", "x": 1, "from_results": "abc1234"}
     assert list(rows) == [c for c in cases if c in rows]  # in the cases' order
+    # a row that came from a still earlier study keeps that study's commit
+    previous.append({"case": "dry-h16", "x": 4, "from_results": "0123abc"})
+    earlier.write_text(json.dumps({"commit": "abc1234", "rows": previous}))
+    assert study.with_previous(now, cases, earlier, failed=[])["dry-h16"]["from_results"] == "0123abc"
     # a case that failed now is not replaced by its earlier row
     assert "dry-h8" not in study.with_previous(now, cases, earlier, failed=["dry-h8"])
