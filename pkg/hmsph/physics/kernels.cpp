@@ -30,9 +30,8 @@ double smoothing_length(double ratio, double spacing) {
 }
 
 void Kernel::invalid_smoothing_length(double h) {
-    std::ostringstream msg;
-    msg << "smoothing length h [m] must be positive and finite, got " << h;
-    throw std::invalid_argument(msg.str());
+    require_positive("smoothing length h [m]", h);
+    throw std::logic_error("Kernel: invalid_smoothing_length called for a valid h"); // not reached
 }
 
 Matrix3 correction_matrix(const Matrix3& moment, bool* applied, double max_condition) {
