@@ -72,15 +72,20 @@ def cases(quick: bool) -> dict:
     c["bar-h8-ramp0.6"] = ("bar", {"thickness": 8, "duration": 0.6})
     c["bar-h8-ramp1.2"] = ("bar", {"thickness": 8, "duration": 1.2})
     c["bar-h8-ramp2.4"] = ("bar", {"thickness": 8, "duration": 2.4})
-    # the scatter of the pattern between strength fields, at the default ramp
+    # the same ramps on two more strength fields: the rate trends compare means over three
     c["bar-h8-seed2"] = ("bar", {"thickness": 8, "seed": 2})
     c["bar-h8-seed3"] = ("bar", {"thickness": 8, "seed": 3})
+    for ramp in (0.6, 1.2):
+        for seed in (2, 3):
+            c[f"bar-h8-ramp{ramp:g}-seed{seed}"] = ("bar", {"thickness": 8, "duration": ramp, "seed": seed})
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
     # the base zone and the energy per crack area at two spacings, on a shorter bar
     c["bar-h8-L100"] = ("bar", {"thickness": 8, "length": 100})
     c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
+    # the discs at half the spacing (4, 8 and 16 layers)
+    c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
     return c
 
 
