@@ -109,7 +109,6 @@ def drying_row(case, kind, opts, folder: Path) -> dict:
     cols = summ["sph"]["history_columns"]
     hist = summ["sph"]["history"]
     r["drying"] = d
-    r["crack_positions_mm"] = [1e3 * x for x in summ["measures"].get("transverse_crack_positions_m") or []]
     r["history"] = {name: [row[k] for row in hist] for k, name in enumerate(cols)}
     return r
 
@@ -221,22 +220,7 @@ def trends() -> dict:
     }
 
 
-def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict:
-    """rows, completed by the rows of an earlier results.json for the cases that have none
-    (and did not fail now); each such row records the commit it came from (that of the
-    study it was first run in, if that study's row said so already)."""
-    if not path.is_file():
-        return rows
-    data = json.loads(path.read_text())
-    earlier = {r["case"]: r for r in data["rows"]}
-    out = {}
-    for case in all_cases:
-        if case in rows:
-            out[case] = rows[case]
-        elif case in earlier and case not in failed:
-            first = earlier[case].get("from_results") or data.get("commit")
-            out[case] = {**earlier[case], "from_results": first}
-    return out
+with_previous = validate.with_previous
 
 
 def ramp_rows(path: Path) -> tuple:

@@ -17,9 +17,11 @@ The trends (the name, what is asserted, and its tolerance):
   crack spacing grows from 8 to 16 mm;
 - ``disc-thickness``: thinner discs crack more densely: the crack length per area and the
   crack intensity factor fall from 4 to 8 to 16 mm, and the top cracks at every thickness;
-- ``rate``, ``rate-slower`` and ``rate-slowest``: doubling the shrinkage ramp of the default
-  bar (0.3 -> 0.6 s, 0.6 -> 1.2 s, 1.2 -> 2.4 s) moves its crack count and mean spacing by
-  at most 10 %;
+  ``disc-thickness-dx1`` the same at dx = 1 mm;
+- ``rate`` and ``rate-slower``: doubling the shrinkage ramp of the default bar (0.3 -> 0.6 s,
+  0.6 -> 1.2 s) moves its crack count and mean spacing, each the mean over the strength
+  fields 1, 2 and 3, by at most 10 %; ``rate-slowest`` the same for 1.2 -> 2.4 s on field 1
+  only (a single field's count scatters by some 1.5 cracks, which is more than 10 %);
 - ``lattice``: the bar's lattice turned by 45 degrees changes the crack count and mean
   spacing by at most 15 %; the lattice adds no tilt: the mean absolute angle of the
   cracks from transverse differs by at most 5 degrees between the two lattices, and their
@@ -28,6 +30,10 @@ The trends (the name, what is asserted, and its tolerance):
 
 The damping study (0.3 / 0.6 / 0.8 at the default ramp) and the seed study (strength
 fields 1, 2, 3) are tabulated, not asserted.
+
+A case that has no folder in --out but a row in --previous (a results.json of this
+script, by default doc/data's latest) is taken from there, marked *, with the commit it
+ran on, so that the study can be completed case by case.
 Outputs in --out (default out/validate, or out/validate-quick): one folder per case,
 ``results.json`` (the rows, the trends with their verdicts, the commit),
 ``validation.md`` (the tables) and ``thickness.png``.
@@ -57,6 +63,7 @@ study = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(study)
 
 RATE_TOLERANCE = 0.10
+PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-16.json"
 LATTICE_TOLERANCE = 0.15
 ANGLE_TOLERANCE_DEG = 5.0
 
@@ -89,6 +96,13 @@ def cases(quick: bool) -> dict:
     return c
 
 
+def ramp_fields(ramp: str) -> list:
+    """The default bar's cases at a ramp ("0.3", the default, "0.6", "1.2") on the strength
+    fields 1, 2 and 3."""
+    name = "bar-h8" if ramp == "0.3" else f"bar-h8-ramp{ramp}"
+    return [name, f"{name}-seed2", f"{name}-seed3"]
+
+
 def trends(quick: bool) -> dict:
     """name -> the cases it needs."""
     if quick:
@@ -96,8 +110,9 @@ def trends(quick: bool) -> dict:
     return {
         "bar-thickness": ["bar-h8", "bar-h12", "bar-h16"],
         "disc-thickness": ["disc-h4", "disc-h8", "disc-h16"],
-        "rate": ["bar-h8", "bar-h8-ramp0.6"],
-        "rate-slower": ["bar-h8-ramp0.6", "bar-h8-ramp1.2"],
+        "disc-thickness-dx1": ["disc-h4-dx1", "disc-h8-dx1", "disc-h16-dx1"],
+        "rate": ramp_fields("0.3") + ramp_fields("0.6"),
+        "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
         "rate-slowest": ["bar-h8-ramp1.2", "bar-h8-ramp2.4"],
         "lattice": ["bar-h8", "bar-h8-lattice45"],
     }
@@ -139,6 +154,7 @@ def row(case, kind, opts, summ) -> dict:
     r["axis_fraction"] = (m.get("orientation") or {}).get("axis_fraction")
     r["length_per_area_per_m"] = m["total_crack_length_m"] / m["total_area_m2"] if m["total_area_m2"] else 0.0
     r["plugin"] = summ.get("sph", {}).get("plugin")
+    r["crack_positions_mm"] = [1e3 * x for x in m.get("transverse_crack_positions_m") or []]
     r.update(energy_per_crack_area(summ))
     return r
 
@@ -214,13 +230,31 @@ def check(name: str, rows: dict, needed: list) -> dict:
         what = (
             f"transverse cracks {n} (non-increasing, first > last); mean spacing {_fmt(s)} mm (last > first)"
         )
-    elif name == "disc-thickness":
+    elif name in ("disc-thickness", "disc-thickness-dx1"):
         r = sorted((rows[c] for c in needed), key=lambda x: x["thickness_mm"])
         q = [x["length_per_area_per_m"] for x in r]
         cif = [x["cif"] for x in r]
         ok = all(a > b for a, b in zip(q, q[1:])) and all(a > b for a, b in zip(cif, cif[1:])) and min(q) > 0
         what = f"crack length per area {_fmt(q)} 1/m and CIF {_fmt(cif, 3)} (both falling, none zero)"
-    elif name in ("rate", "rate-slower", "rate-slowest"):
+    elif name in ("rate", "rate-slower"):
+        half = len(needed) // 2
+        fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
+        n = [[x["transverse_cracks"] for x in side] for side in (fast, slow)]
+        s = [[x["transverse_spacing_mm"] for x in side] for side in (fast, slow)]
+        if any(v is None for side in s for v in side):
+            mean_n, mean_s = [sum(v) / len(v) for v in n], [None, None]
+        else:
+            mean_n, mean_s = ([sum(v) / len(v) for v in x] for x in (n, s))
+        dn, okn = _within(mean_n[1], mean_n[0], RATE_TOLERANCE)
+        ds, oks = _within(mean_s[1], mean_s[0], RATE_TOLERANCE)
+        ok = okn and oks
+        what = (
+            f"ramp {fast[0]['duration_s']:g} -> {slow[0]['duration_s']:g} s, {half} strength fields: counts "
+            f"{n[0]} -> {n[1]}, mean {_fmt(mean_n[:1], 2)} -> {_fmt(mean_n[1:], 2)} ({_pct(dn)}); "
+            f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
+            f"tolerance {RATE_TOLERANCE:.0%}"
+        )
+    elif name == "rate-slowest":
         a, b = (rows[c] for c in needed)
         dn, okn = _within(a["transverse_cracks"], b["transverse_cracks"], RATE_TOLERANCE)
         ds, oks = _within(a["transverse_spacing_mm"], b["transverse_spacing_mm"], RATE_TOLERANCE)
@@ -251,6 +285,24 @@ def check(name: str, rows: dict, needed: list) -> dict:
     else:
         raise ValueError(f"unknown trend {name!r}")
     return {"trend": name, "passed": bool(ok), "what": what}
+
+
+def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict:
+    """rows, completed by the rows of an earlier results.json for the cases that have none
+    (and did not fail now); each such row records the commit it came from (that of the
+    study it was first run in, if that study's row said so already)."""
+    if not path.is_file():
+        return rows
+    data = json.loads(path.read_text())
+    earlier = {r["case"]: r for r in data["rows"]}
+    out = {}
+    for case in all_cases:
+        if case in rows:
+            out[case] = rows[case]
+        elif case in earlier and case not in failed:
+            first = earlier[case].get("from_results") or data.get("commit")
+            out[case] = {**earlier[case], "from_results": first}
+    return out
 
 
 def _fmt(values, digits=1):
@@ -289,14 +341,19 @@ def command(yade, kind, opts, folder, threads):
 
 
 def markdown(rows: list, verdicts: list, head: str) -> str:
-    lines = [f"Cases and trends of `scripts/validate.py`, commit {head}.", "", study.table(rows), ""]
+    lines = [f"Cases and trends of `scripts/validate.py`, commit {head}."]
+    earlier = sorted({r["from_results"] for r in rows if r.get("from_results")})
+    if earlier:
+        lines[0] += f" The cases marked * are those of the earlier results of commit {', '.join(earlier)}."
+    marked = [{**r, "case": r["case"] + ("*" if r.get("from_results") else "")} for r in rows]
+    lines += ["", study.table(marked), ""]
     lines += [
         "| case | ramp [s] | damping | lattice [deg] | mean / max crack angle [deg] | lattice-axis fraction "
         "| bottom layer parted | dissipated / (G_I x crack area) | broken zone at the base [mm] "
         "| its energy / (G_I x footprint) |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for r in rows:
+    for r in marked:
         ang = "-" if r["angle_mean_deg"] is None else f"{r['angle_mean_deg']:.1f} / {r['angle_max_deg']:.1f}"
         ax = "-" if r["axis_fraction"] is None else f"{r['axis_fraction']:.2f}"
         ramp, lattice = r["duration_s"], r["lattice_angle_deg"]
@@ -327,6 +384,12 @@ def argument_parser():
     p.add_argument("--threads", type=int, default=2, help="threads of each case (default 2)")
     p.add_argument("--redo", action="store_true", help="run cases whose summary.json exists again")
     p.add_argument("--dry-run", action="store_true", help="print the commands only")
+    p.add_argument(
+        "--previous",
+        default=None,
+        help="results.json whose rows stand in for cases without a folder (default "
+        f"{PREVIOUS.relative_to(ROOT)}; none with --quick; 'none': none)",
+    )
     return p
 
 
@@ -379,6 +442,9 @@ def main(argv=None) -> int:
     )
     if a.dry_run:
         return 0
+    previous = a.previous or ("none" if a.quick else str(PREVIOUS))
+    if previous != "none":
+        rows = with_previous(rows, all_cases, Path(previous), failed)
     verdicts = []
     for name, needed in trends(a.quick).items():
         if all(c in rows for c in needed):

@@ -41,7 +41,7 @@ def test_disc_trend_needs_falling_density_and_cracks_at_every_thickness():
 
 
 @pytest.mark.parametrize("n2, passed", [(11, True), (10, True), (12, True), (9, False), (13, False)])
-def test_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
+def test_slowest_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
     # 11 -> n2 cracks at the same spacing: |11 - n2| / n2 <= 10 %
     r = rows(
         {
@@ -49,7 +49,26 @@ def test_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
             "b": ("bar", 8, n2, {"spacing_mm": 20.0, "duration": 0.6}),
         }
     )
-    assert validate.check("rate", r, ["a", "b"])["passed"] is passed
+    assert validate.check("rate-slowest", r, ["a", "b"])["passed"] is passed
+
+
+@pytest.mark.parametrize(
+    "slow, passed",
+    [((9, 7, 9), True), ((10, 7, 9), True), ((7, 9, 11), True), ((10, 8, 10), False), ((8, 6, 8), False)],
+)
+def test_rate_trend_compares_the_means_over_three_strength_fields(slow, passed):
+    # 9, 7, 9 cracks at the fast ramp (25 in all): the slow ramp passes when its total is
+    # within 10 % of 25, whatever a single field does (7, 9, 11: two cracks off on two
+    # fields); 28 (+12 %) and 22 (-12 %) fail
+    fast = (9, 7, 9)
+    spec = {f"f{k}": ("bar", 8, n, {"spacing_mm": 24.0}) for k, n in enumerate(fast)}
+    spec.update({f"s{k}": ("bar", 8, n, {"spacing_mm": 24.0, "duration": 0.6}) for k, n in enumerate(slow)})
+    needed = ["f0", "f1", "f2", "s0", "s1", "s2"]
+    v = validate.check("rate", rows(spec), needed)
+    assert v["passed"] is passed and "[9, 7, 9]" in v["what"] and "8.33" in v["what"]
+    # the spacing: a mean 10.5 % wider on the slow ramp fails even with the same counts
+    spec.update({f"s{k}": ("bar", 8, n, {"spacing_mm": 26.52, "duration": 0.6}) for k, n in enumerate(fast)})
+    assert not validate.check("rate", rows(spec), needed)["passed"]
 
 
 def test_lattice_trend_checks_the_crack_angles():
@@ -92,3 +111,23 @@ def test_energy_per_crack_area_counts_transverse_cracks_and_the_parted_base():
     assert e["energy_per_area_over_GI"] == pytest.approx(1.5)
     del s["sph"]["bottom_layer"]
     assert validate.energy_per_crack_area(s)["energy_per_area_over_GI"] is None
+
+
+def test_previous_rows_stand_in_for_missing_cases_and_are_marked(tmp_path):
+    out = tmp_path / "v"
+    earlier = tmp_path / "earlier.json"
+    old = validate.row("bar-h12", "bar", {"thickness": 12}, fake_summary("bar", 12, 7))
+    earlier.write_text(json.dumps({"commit": "abc1234", "rows": [old]}))
+    for case, (h, n) in {"bar-h9": (9, 8), "bar-h15": (15, 6)}.items():
+        (out / case).mkdir(parents=True)
+        (out / case / "summary.json").write_text(json.dumps(fake_summary("bar", h, n)))
+    # bar-h12 has no folder: 'false' cannot run it (exit 2), its earlier row stands in
+    args = ["--quick", "--out", str(out), "--yade", "false", "--cases", "bar-h9"]
+    assert validate.main(args + ["--previous", str(earlier)]) == 0
+    res = json.loads((out / "results.json").read_text())
+    assert [r["case"] for r in res["rows"]] == ["bar-h9", "bar-h12", "bar-h15"]
+    assert res["rows"][1]["from_results"] == "abc1234" and res["trends"][0]["passed"]
+    assert "| bar-h12* |" in (out / "validation.md").read_text()
+    # --quick takes no earlier rows unless asked: the trend then lacks a case
+    assert validate.main(args) == 0
+    assert json.loads((out / "results.json").read_text())["trends"] == []
