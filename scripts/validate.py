@@ -17,7 +17,8 @@ The trends (the name, what is asserted, and its tolerance):
   crack spacing grows from 8 to 16 mm;
 - ``disc-thickness``: thinner discs crack more densely: the crack length per area and the
   crack intensity factor fall from 4 to 8 to 16 mm, and the top cracks at every thickness;
-  ``disc-thickness-dx1`` the same at dx = 1 mm;
+  ``disc-thickness-dx1`` the same at dx = 1 mm, and each disc's top a polygonal network: at
+  least 3 clods, and at least half of the junctions of degree 3;
 - ``rate`` and ``rate-slower``: doubling the shrinkage ramp of the default bar (0.3 -> 0.6 s,
   0.6 -> 1.2 s) moves its crack count and mean spacing, each the mean over the strength
   fields 1, 2 and 3, by at most 10 %; ``rate-slowest`` the same for 1.2 -> 2.4 s on field 1
@@ -66,6 +67,8 @@ RATE_TOLERANCE = 0.10
 PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-16.json"
 LATTICE_TOLERANCE = 0.15
 ANGLE_TOLERANCE_DEG = 5.0
+MIN_CLODS = 3  # a polygonal network: several clods ...
+MIN_DEGREE3_FRACTION = 0.5  # ... bounded by cracks that meet mostly at T and Y junctions
 
 
 def cases(quick: bool) -> dict:
@@ -155,6 +158,7 @@ def row(case, kind, opts, summ) -> dict:
     r["length_per_area_per_m"] = m["total_crack_length_m"] / m["total_area_m2"] if m["total_area_m2"] else 0.0
     r["plugin"] = summ.get("sph", {}).get("plugin")
     r["crack_positions_mm"] = [1e3 * x for x in m.get("transverse_crack_positions_m") or []]
+    r["junction_degrees"] = m.get("junction_degrees")
     r.update(energy_per_crack_area(summ))
     return r
 
@@ -236,6 +240,14 @@ def check(name: str, rows: dict, needed: list) -> dict:
         cif = [x["cif"] for x in r]
         ok = all(a > b for a, b in zip(q, q[1:])) and all(a > b for a, b in zip(cif, cif[1:])) and min(q) > 0
         what = f"crack length per area {_fmt(q)} 1/m and CIF {_fmt(cif, 3)} (both falling, none zero)"
+        if name == "disc-thickness-dx1":
+            clods = [x["clods"] for x in r]
+            y = [degree3_fraction(x.get("junction_degrees")) for x in r]
+            ok = ok and min(clods) >= MIN_CLODS and None not in y and min(y) >= MIN_DEGREE3_FRACTION
+            what += (
+                f"; clods {clods} (each >= {MIN_CLODS}), junctions of degree 3 {_fmt(y, 2)} "
+                f"(each >= {MIN_DEGREE3_FRACTION:g})"
+            )
     elif name in ("rate", "rate-slower"):
         half = len(needed) // 2
         fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
@@ -303,6 +315,15 @@ def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict
             first = earlier[case].get("from_results") or data.get("commit")
             out[case] = {**earlier[case], "from_results": first}
     return out
+
+
+def degree3_fraction(degrees) -> float | None:
+    """The share of junctions of degree 3 in a junction-degree histogram ({degree: count});
+    None without junctions."""
+    if not degrees:
+        return None
+    total = sum(degrees.values())
+    return sum(v for k, v in degrees.items() if int(k) == 3) / total if total else None
 
 
 def _fmt(values, digits=1):

@@ -40,6 +40,25 @@ def test_disc_trend_needs_falling_density_and_cracks_at_every_thickness():
     assert not validate.check("disc-thickness", rows(spec), ["d4", "d8", "d16"])["passed"]
 
 
+def test_fine_disc_trend_also_asks_for_polygons():
+    spec = {
+        "d4": ("disc", 4, 20, {"cif": 0.3}),
+        "d8": ("disc", 8, 14, {"cif": 0.2}),
+        "d16": ("disc", 16, 9, {"cif": 0.1}),
+    }
+    r = rows(spec)
+    for x, degrees, clods in zip(r.values(), ({"3": 6, "4": 2}, {"3": 2, "4": 2}, {"3": 3}), (9, 4, 3)):
+        x["junction_degrees"], x["clods"] = degrees, clods
+    v = validate.check("disc-thickness-dx1", r, ["d4", "d8", "d16"])
+    assert v["passed"] and "[0.75, 0.50, 1.00]" in v["what"]
+    r["d8"]["junction_degrees"] = {"3": 2, "4": 2, "5": 1}  # 40 % of degree 3
+    assert not validate.check("disc-thickness-dx1", r, ["d4", "d8", "d16"])["passed"]
+    r["d8"]["junction_degrees"], r["d16"]["clods"] = {"3": 2}, 2  # two clods: a disc cut in two
+    assert not validate.check("disc-thickness-dx1", r, ["d4", "d8", "d16"])["passed"]
+    r["d16"]["clods"], r["d16"]["junction_degrees"] = 5, None  # cells but no junction measured
+    assert not validate.check("disc-thickness-dx1", r, ["d4", "d8", "d16"])["passed"]
+
+
 @pytest.mark.parametrize("n2, passed", [(11, True), (10, True), (12, True), (9, False), (13, False)])
 def test_slowest_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
     # 11 -> n2 cracks at the same spacing: |11 - n2| / n2 <= 10 %
