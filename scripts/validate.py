@@ -475,7 +475,9 @@ def main(argv=None) -> int:
     (out / "results.json").write_text(json.dumps(result, indent=2) + "\n")
     text = markdown(list(rows.values()), verdicts, head)
     (out / "validation.md").write_text(text)
-    study.plot(list(rows.values()), out / "thickness.png")
+    # the thickness figure of the dx = 2 mm trios (the trends' own cases, whatever else ran)
+    trio = [c for t in ("bar-thickness", "disc-thickness") for c in trends(a.quick).get(t, []) if c in rows]
+    study.plot([rows[c] for c in trio], out / "thickness.png")
     print(text)
     for v in verdicts:
         print(f"{'passed' if v['passed'] else 'FAILED'}: {v['trend']}: {v['what']}")
