@@ -64,7 +64,7 @@ study = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(study)
 
 RATE_TOLERANCE = 0.10
-PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-16.json"
+PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-18.json"
 LATTICE_TOLERANCE = 0.15
 ANGLE_TOLERANCE_DEG = 5.0
 MIN_CLODS = 3  # a polygonal network: several clods ...
