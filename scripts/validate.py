@@ -35,6 +35,7 @@ fields 1, 2, 3) are tabulated, not asserted.
 A case that has no folder in --out but a row in --previous (a results.json of this
 script, by default doc/data's latest) is taken from there, marked *, with the commit it
 ran on, so that the study can be completed case by case.
+
 Outputs in --out (default out/validate, or out/validate-quick): one folder per case,
 ``results.json`` (the rows, the trends with their verdicts, the commit),
 ``validation.md`` (the tables) and ``thickness.png``.
@@ -253,10 +254,8 @@ def check(name: str, rows: dict, needed: list) -> dict:
         fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
         n = [[x["transverse_cracks"] for x in side] for side in (fast, slow)]
         s = [[x["transverse_spacing_mm"] for x in side] for side in (fast, slow)]
-        if any(v is None for side in s for v in side):
-            mean_n, mean_s = [sum(v) / len(v) for v in n], [None, None]
-        else:
-            mean_n, mean_s = ([sum(v) / len(v) for v in x] for x in (n, s))
+        mean_n = [sum(v) / len(v) for v in n]
+        mean_s = [None if None in v else sum(v) / len(v) for v in s]
         dn, okn = _within(mean_n[1], mean_n[0], RATE_TOLERANCE)
         ds, oks = _within(mean_s[1], mean_s[0], RATE_TOLERANCE)
         ok = okn and oks

@@ -140,7 +140,7 @@ def test_previous_rows_stand_in_for_missing_cases_and_are_marked(tmp_path):
     for case, (h, n) in {"bar-h9": (9, 8), "bar-h15": (15, 6)}.items():
         (out / case).mkdir(parents=True)
         (out / case / "summary.json").write_text(json.dumps(fake_summary("bar", h, n)))
-    # bar-h12 has no folder: 'false' cannot run it (exit 2), its earlier row stands in
+    # only bar-h9 is asked for; bar-h12 has no folder, its earlier row stands in
     args = ["--quick", "--out", str(out), "--yade", "false", "--cases", "bar-h9"]
     assert validate.main(args + ["--previous", str(earlier)]) == 0
     res = json.loads((out / "results.json").read_text())
