@@ -20,9 +20,9 @@ The trends (the name, what is asserted, and its tolerance):
   ``disc-thickness-dx1`` the same at dx = 1 mm, and each disc's top a polygonal network: at
   least 3 clods, and at least half of the junctions of degree 3;
 - ``rate`` and ``rate-slower``: doubling the shrinkage ramp of the default bar (0.3 -> 0.6 s,
-  0.6 -> 1.2 s) moves its crack count and mean spacing, each the mean over the strength
-  fields 1, 2 and 3, by at most 10 %; ``rate-slowest`` the same for 1.2 -> 2.4 s on field 1
-  only (a single field's count scatters by some 1.5 cracks, which is more than 10 %);
+  0.6 -> 1.2 s) and ``rate-slowest`` (1.2 -> 2.4 s) moves its crack count and mean spacing,
+  each the mean over the strength fields 1, 2 and 3, by at most 10 % (a single field's count
+  scatters by some 1.5 cracks, which is more than 10 %);
 - ``lattice``: the bar's lattice turned by 45 degrees changes the crack count and mean
   spacing by at most 15 %; the lattice adds no tilt: the mean absolute angle of the
   cracks from transverse differs by at most 5 degrees between the two lattices, and their
@@ -86,7 +86,7 @@ def cases(quick: bool) -> dict:
     # the same ramps on two more strength fields: the rate trends compare means over three
     c["bar-h8-seed2"] = ("bar", {"thickness": 8, "seed": 2})
     c["bar-h8-seed3"] = ("bar", {"thickness": 8, "seed": 3})
-    for ramp in (0.6, 1.2):
+    for ramp in (0.6, 1.2, 2.4):
         for seed in (2, 3):
             c[f"bar-h8-ramp{ramp:g}-seed{seed}"] = ("bar", {"thickness": 8, "duration": ramp, "seed": seed})
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
@@ -101,7 +101,7 @@ def cases(quick: bool) -> dict:
 
 
 def ramp_fields(ramp: str) -> list:
-    """The default bar's cases at a ramp ("0.3", the default, "0.6", "1.2") on the strength
+    """The default bar's cases at a ramp ("0.3", the default, "0.6", "1.2", "2.4") on the strength
     fields 1, 2 and 3."""
     name = "bar-h8" if ramp == "0.3" else f"bar-h8-ramp{ramp}"
     return [name, f"{name}-seed2", f"{name}-seed3"]
@@ -117,7 +117,7 @@ def trends(quick: bool) -> dict:
         "disc-thickness-dx1": ["disc-h4-dx1", "disc-h8-dx1", "disc-h16-dx1"],
         "rate": ramp_fields("0.3") + ramp_fields("0.6"),
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
-        "rate-slowest": ["bar-h8-ramp1.2", "bar-h8-ramp2.4"],
+        "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
     }
 
@@ -249,7 +249,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"; clods {clods} (each >= {MIN_CLODS}), junctions of degree 3 {_fmt(y, 2)} "
                 f"(each >= {MIN_DEGREE3_FRACTION:g})"
             )
-    elif name in ("rate", "rate-slower"):
+    elif name in ("rate", "rate-slower", "rate-slowest"):
         half = len(needed) // 2
         fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
         n = [[x["transverse_cracks"] for x in side] for side in (fast, slow)]
@@ -264,16 +264,6 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"{n[0]} -> {n[1]}, mean {_fmt(mean_n[:1], 2)} -> {_fmt(mean_n[1:], 2)} ({_pct(dn)}); "
             f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
             f"tolerance {RATE_TOLERANCE:.0%}"
-        )
-    elif name == "rate-slowest":
-        a, b = (rows[c] for c in needed)
-        dn, okn = _within(a["transverse_cracks"], b["transverse_cracks"], RATE_TOLERANCE)
-        ds, oks = _within(a["transverse_spacing_mm"], b["transverse_spacing_mm"], RATE_TOLERANCE)
-        ok = okn and oks
-        what = (
-            f"ramp {a['duration_s']:g} -> {b['duration_s']:g} s: count {a['transverse_cracks']} -> "
-            f"{b['transverse_cracks']} ({_pct(dn)}), spacing {_fmt([a['transverse_spacing_mm']])} -> "
-            f"{_fmt([b['transverse_spacing_mm']])} mm ({_pct(ds)}); tolerance {RATE_TOLERANCE:.0%}"
         )
     elif name == "lattice":
         a, b = (rows[c] for c in needed)

@@ -59,23 +59,12 @@ def test_fine_disc_trend_also_asks_for_polygons():
     assert not validate.check("disc-thickness-dx1", r, ["d4", "d8", "d16"])["passed"]
 
 
-@pytest.mark.parametrize("n2, passed", [(11, True), (10, True), (12, True), (9, False), (13, False)])
-def test_slowest_rate_trend_tolerance_is_ten_percent_of_the_longer_ramp(n2, passed):
-    # 11 -> n2 cracks at the same spacing: |11 - n2| / n2 <= 10 %
-    r = rows(
-        {
-            "a": ("bar", 8, 11, {"spacing_mm": 20.0}),
-            "b": ("bar", 8, n2, {"spacing_mm": 20.0, "duration": 0.6}),
-        }
-    )
-    assert validate.check("rate-slowest", r, ["a", "b"])["passed"] is passed
-
-
+@pytest.mark.parametrize("trend", ["rate", "rate-slower", "rate-slowest"])
 @pytest.mark.parametrize(
     "slow, passed",
     [((9, 7, 9), True), ((10, 7, 9), True), ((7, 9, 11), True), ((10, 8, 10), False), ((8, 6, 8), False)],
 )
-def test_rate_trend_compares_the_means_over_three_strength_fields(slow, passed):
+def test_rate_trends_compare_the_means_over_three_strength_fields(trend, slow, passed):
     # 9, 7, 9 cracks at the fast ramp (25 in all): the slow ramp passes when its total is
     # within 10 % of 25, whatever a single field does (7, 9, 11: two cracks off on two
     # fields); 28 (+12 %) and 22 (-12 %) fail
@@ -83,11 +72,20 @@ def test_rate_trend_compares_the_means_over_three_strength_fields(slow, passed):
     spec = {f"f{k}": ("bar", 8, n, {"spacing_mm": 24.0}) for k, n in enumerate(fast)}
     spec.update({f"s{k}": ("bar", 8, n, {"spacing_mm": 24.0, "duration": 0.6}) for k, n in enumerate(slow)})
     needed = ["f0", "f1", "f2", "s0", "s1", "s2"]
-    v = validate.check("rate", rows(spec), needed)
+    v = validate.check(trend, rows(spec), needed)
     assert v["passed"] is passed and "[9, 7, 9]" in v["what"] and "8.33" in v["what"]
     # the spacing: a mean 10.5 % wider on the slow ramp fails even with the same counts
     spec.update({f"s{k}": ("bar", 8, n, {"spacing_mm": 26.52, "duration": 0.6}) for k, n in enumerate(fast)})
-    assert not validate.check("rate", rows(spec), needed)["passed"]
+    assert not validate.check(trend, rows(spec), needed)["passed"]
+
+
+def test_the_rate_trends_need_three_strength_fields_per_ramp():
+    t = validate.trends(False)
+    assert t["rate-slowest"] == ["bar-h8-ramp1.2", "bar-h8-ramp1.2-seed2", "bar-h8-ramp1.2-seed3",
+                                 "bar-h8-ramp2.4", "bar-h8-ramp2.4-seed2", "bar-h8-ramp2.4-seed3"]
+    c = validate.cases(False)
+    assert all(name in c for name in t["rate"] + t["rate-slower"] + t["rate-slowest"])
+    assert c["bar-h8-ramp2.4-seed3"] == ("bar", {"thickness": 8, "duration": 2.4, "seed": 3})
 
 
 def test_lattice_trend_checks_the_crack_angles():
