@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 namespace yade {
@@ -186,10 +187,6 @@ void FracturingSphState::postLoad() {
     }
 }
 
-bool FracturingSphState::isSevered(int otherId) const {
-    return !severed.empty() && std::binary_search(severed.begin(), severed.end(), otherId);
-}
-
 Vector3r FracturingSphState::crackTraction() const {
     if (!crackActive) return Vector3r::Zero();
     const Vector3r t = stress * crackNormal;
@@ -232,6 +229,45 @@ inline const FracturingSphState* sphState(const State& s) {
     return s.getClassIndex() == index ? static_cast<const FracturingSphState*>(&s) : nullptr;
 }
 } // namespace
+
+// ---------------------------------------------------------------- SphPairLog
+namespace {
+struct DestructionLog {
+    std::mutex mutex;
+    std::vector<const void*> addresses; // destructions first, first + 1, ...
+    unsigned long first = 0;
+    static constexpr size_t kCapacity = 1 << 20;
+};
+// Never destroyed: SphGeoms and SphPhys may outlive every other static object at exit.
+DestructionLog& destructionLog() {
+    static DestructionLog* log = new DestructionLog;
+    return *log;
+}
+} // namespace
+
+std::atomic<unsigned long>& SphPairLog::made() {
+    static std::atomic<unsigned long> count{0};
+    return count;
+}
+
+void SphPairLog::destroyed(const void* object) {
+    DestructionLog& log = destructionLog();
+    const std::lock_guard<std::mutex> lock(log.mutex);
+    if (log.addresses.size() == DestructionLog::kCapacity) {
+        log.first += log.addresses.size();
+        log.addresses.clear();
+    }
+    log.addresses.push_back(object);
+}
+
+bool SphPairLog::destroyedSince(unsigned long since, std::vector<const void*>& out, unsigned long& now) {
+    DestructionLog& log = destructionLog();
+    const std::lock_guard<std::mutex> lock(log.mutex);
+    now = log.first + log.addresses.size();
+    if (since < log.first || since > now) return false;
+    out.insert(out.end(), log.addresses.begin() + (since - log.first), log.addresses.end());
+    return true;
+}
 
 // ---------------------------------------------------------------- SphGeom
 std::atomic<unsigned long>& SphGeom::changes() {

@@ -4,7 +4,9 @@
 // The physics is in pkg/hmsph/physics (no YADE type there); these classes store state
 // and call it. Units: SI (m, s, kg, Pa, N/m).
 #pragma once
+#include <algorithm>
 #include <atomic>
+#include <vector>
 #include <hmsph/physics/physics.hpp>
 #include <hmsph/yade/Body.hpp>
 #include <hmsph/yade/Bound.hpp>
@@ -278,12 +280,14 @@ public:
     template <class V>
     static void attributes(V& v) {
         v(&FracturingSphState::stress, "stress", "Cauchy stress, tension positive [Pa].");
-        v(&FracturingSphState::velGrad, "velGrad", "Velocity gradient L = grad v of the last step [1/s].");
+        v(&FracturingSphState::velGrad, "velGrad",
+          "Velocity gradient L = grad v of the last step [1/s]; 0 for a virtual particle with no real neighbour "
+          "(it enters no force).");
         v(&FracturingSphState::artificialStress, "artificialStress",
           "Artificial stress R of the momentum equation [Pa m^6/kg^2].");
         v(&FracturingSphState::correction, "correction",
-          "Kernel-gradient correction matrix B of the last step [-] (identity without correction); used by the velocity "
-          "gradient and by the pair forces.");
+          "Kernel-gradient correction matrix B of the last step [-] (identity without correction, and for a virtual "
+          "particle with no real neighbour); used by the velocity gradient and by the pair forces.");
         v(&FracturingSphState::rho, "rho", "Current density [kg/m^3].");
         v(&FracturingSphState::effectiveSize, "effectiveSize", "Effective size H = V/S of the particle [m].");
         v(&FracturingSphState::shrinkage, "shrinkage",
@@ -362,7 +366,9 @@ public:
     }
 
     void postLoad();
-    bool isSevered(int otherId) const;
+    bool isSevered(int otherId) const {
+        return !severed.empty() && std::binary_search(severed.begin(), severed.end(), otherId);
+    }
     // Copies to and from the physics core's particle state.
     hmsph::ParticleState particleState() const;
     void setParticleState(const hmsph::ParticleState& s);
@@ -380,6 +386,18 @@ public:
 // pair while it is within the kernel support (2h); the Law2 functor evaluates the
 // kernel (its type is a material property, known from the SphPhys) and the force.
 // ---------------------------------------------------------------------------------
+// The SphGeoms and SphPhys this process made, as a count, and the addresses of those it
+// destroyed, as a log. SphStressEngine keeps its list of pairs from step to step: while
+// none was made, the log says which of the listed pairs are gone, and the rest are alive.
+struct SphPairLog {
+    static std::atomic<unsigned long>& made();
+    static void destroyed(const void* object); // from the destructors
+    // Appends the addresses destroyed from the since-th destruction of the process on to
+    // `out` and sets `now` to the number of destructions so far. False (and `out` as it
+    // was) if the log no longer holds them all: it keeps about the last million.
+    static bool destroyedSince(unsigned long since, std::vector<const void*>& out, unsigned long& now);
+};
+
 class SphGeom : public IGeom {
 public:
     Vector3r rij = Vector3r::Zero();            // x_1 - x_2 [m] (Ig2)
@@ -392,8 +410,12 @@ public:
     SphGeom() {
         createIndex();
         ++changes();
+        ++SphPairLog::made();
     }
-    ~SphGeom() override { ++changes(); }
+    ~SphGeom() override {
+        ++changes();
+        SphPairLog::destroyed(this);
+    }
     // How many SphGeoms this process has made and destroyed so far: while it stays the same,
     // no SPH pair was created or erased, and SphStressEngine keeps its list of pairs.
     static std::atomic<unsigned long>& changes();
@@ -423,7 +445,11 @@ public:
     Real hourglassStiffness = 0;       // alpha_hg E of the pair [Pa]
     Real hourglass = 0;                // accumulated non-affine stretch of the pair [m]
 
-    SphPhys() { createIndex(); }
+    SphPhys() {
+        createIndex();
+        ++SphPairLog::made();
+    }
+    ~SphPhys() override { SphPairLog::destroyed(this); }
     HMSPH_CLASS(SphPhys, IPhys, "Constants of an SPH pair, and the last pair force.")
     HMSPH_INDEXABLE(SphPhys, IPhys)
     template <class V>

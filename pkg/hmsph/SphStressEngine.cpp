@@ -84,14 +84,21 @@ void SphStressEngine::collectPairs(int threads) {
             !particles_[p.k2].state->isSevered(particles_[p.k1].body->id))
             uncutVirtualPairs_.push_back(p);
     }
-    const unsigned long changes = SphGeom::changes().load();
-    if (!particlesChanged_ && !moved && !chunks_.empty() && changes == pairChanges_ &&
-        intrs.size() == interactionCount_ && uncutVirtualPairs_.size() == chunks_.back().size()) {
+    // The kept list, less the pairs cut since, if no pair was made and the pairs destroyed
+    // are those (most steps: none was).
+    const unsigned long made = SphPairLog::made().load();
+    std::vector<const void*> destroyed;
+    const bool logged = SphPairLog::destroyedSince(destructions_, destroyed, destructions_);
+    const bool keep = keepPairs && !particlesChanged_ && !moved && !chunks_.empty() && made == pairsMade_ && logged &&
+                      dropCutPairs(destroyed);
+    cutPairs_.clear();
+    if (keep) {
         refreshPairs(threads);
         return;
     }
-    pairChanges_ = changes;
-    interactionCount_ = intrs.size();
+    pairsMade_ = made;
+    virtualLive_ = uncutVirtualPairs_.size();
+    ++nPairCollections;
     // One pass over the interactions (scattered in memory) copies what the rows need into
     // contiguous lists, one per contiguous chunk of the interaction list and thread; taken
     // in chunk order they are the pairs in the list's order, whatever the number of threads.
@@ -138,7 +145,7 @@ void SphStressEngine::collectPairs(int threads) {
 
     // The same pairs in the same order as at the last step (most steps): the slots of
     // their entries in the sorted rows are known, the rows are filled without sorting.
-    bool same = nPairs == long(lastKeys_.size()) && long(rowStart_.size()) == n + 1;
+    bool same = rowsCompact_ && nPairs == long(lastKeys_.size()) && long(rowStart_.size()) == n + 1;
     for (int t = 0; same && t < lists; ++t) {
         const auto* keys = lastKeys_.data() + offset[t];
         for (size_t q = 0; same && q < chunks_[t].size(); ++q)
@@ -168,10 +175,13 @@ void SphStressEngine::collectPairs(int threads) {
     // same order whatever the interaction list's order (threads, reloads).
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowStart_[k + 1]);
+    rowEnd_.assign(rowStart_.begin() + 1, rowStart_.end());
+    rowsCompact_ = true;
     lastKeys_.resize(nPairs);
     slots_.resize(2 * nPairs);
+    entryPair_.resize(2 * nPairs);
     auto slotOf = [&](int row, int k) {
-        const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowStart_[row + 1];
+        const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowEnd_[row];
         return long(std::lower_bound(first, last, Neighbour{k, Vector3r::Zero()}) - neighbours_.begin());
     };
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
@@ -182,7 +192,65 @@ void SphStressEngine::collectPairs(int threads) {
             lastKeys_[i] = {p.k1, p.k2};
             slots_[2 * i] = slotOf(p.k1, p.k2);
             slots_[2 * i + 1] = slotOf(p.k2, p.k1);
+            entryPair_[slots_[2 * i]] = 2 * i;
+            entryPair_[slots_[2 * i + 1]] = 2 * i + 1;
         }
+    }
+}
+
+// Drops the pairs cut since the list was made (cutPairs_) from the list and its rows, if
+// every SphGeom and SphPhys destroyed since (`destroyed`) is one of theirs: the other
+// listed pairs are then alive, and the rows are those a new collection would give, in
+// the same order. Returns false, changing nothing, if not (or if the virtual pairs that
+// are not cut are not the listed ones less the dropped).
+bool SphStressEngine::dropCutPairs(const std::vector<const void*>& destroyed) {
+    if (cutPairs_.empty() && destroyed.empty()) return long(uncutVirtualPairs_.size()) == virtualLive_;
+    std::vector<long> drop; // pair indices in the list
+    drop.reserve(cutPairs_.size());
+    for (const auto& c : cutPairs_) {
+        const auto first = neighbours_.begin() + rowStart_[c.first], last = neighbours_.begin() + rowEnd_[c.first];
+        const auto at = std::lower_bound(first, last, Neighbour{c.second, Vector3r::Zero()});
+        if (at == last || at->k != c.second) return false;
+        drop.push_back(entryPair_[at - neighbours_.begin()] / 2);
+    }
+    std::sort(drop.begin(), drop.end());
+    drop.erase(std::unique(drop.begin(), drop.end()), drop.end());
+    auto pairAt = [&](long i) -> Pair& {
+        const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
+        return chunks_[t][i - chunkOffset_[t]];
+    };
+    std::vector<const void*> gone(destroyed);
+    std::sort(gone.begin(), gone.end());
+    size_t theirs = 0;
+    long virtualDropped = 0;
+    for (long i : drop) {
+        const Pair& p = pairAt(i);
+        if (!p.phys) {
+            ++virtualDropped;
+            continue;
+        }
+        theirs += std::binary_search(gone.begin(), gone.end(), static_cast<const void*>(p.geom));
+        theirs += std::binary_search(gone.begin(), gone.end(), static_cast<const void*>(p.phys));
+    }
+    if (theirs != gone.size() || virtualLive_ - virtualDropped != long(uncutVirtualPairs_.size())) return false;
+    for (long i : drop) {
+        Pair& p = pairAt(i);
+        dropEntry(slots_[2 * i], p.k1);
+        dropEntry(slots_[2 * i + 1], p.k2);
+        p = {-1, -1, Vector3r::Zero(), nullptr, nullptr};
+    }
+    virtualLive_ -= virtualDropped;
+    rowsCompact_ = false;
+    return true;
+}
+
+// Removes entry `entry` from row `row`: the entries after it move up by one.
+void SphStressEngine::dropEntry(long entry, int row) {
+    const long last = --rowEnd_[row];
+    for (long e = entry; e < last; ++e) {
+        neighbours_[e] = neighbours_[e + 1];
+        entryPair_[e] = entryPair_[e + 1];
+        slots_[entryPair_[e]] = e;
     }
 }
 
@@ -195,6 +263,7 @@ void SphStressEngine::refreshPairs(int threads) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             Pair& p = chunks_[t][q];
+            if (p.k1 < 0) continue; // dropped
             if (p.geom) p.gradient = p.geom->kernelGradient;
             neighbours_[slot[2 * q]] = {p.k2, p.gradient};
             neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient};
@@ -370,8 +439,8 @@ void SphStressEngine::copyKinematics(int threads) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
-        kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density),
-                          s.maxDamage > 0};
+        kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density), s.maxDamage > 0,
+                          s.isBoundary};
         // A virtual particle of a rigid, rough wall moves in the sums as the image of the
         // real particle it mirrors: 2 v_wall - v_mirror, so that the velocity field is
         // v_wall on the wall itself (no slip, no penetration) instead of at the virtual
@@ -398,7 +467,18 @@ void SphStressEngine::velocityGradients(int threads) {
         const Particle& p = particles_[k];
         FracturingSphState& si = *p.state;
         const Kinematics& ki = kinematics_[k];
-        const long first = rowStart_[k], last = rowStart_[k + 1];
+        const long first = rowStart_[k], last = rowEnd_[k];
+        // A virtual particle with no real neighbour is in no pair that carries a force: its
+        // velocity gradient and correction are used nowhere (0 and the identity).
+        if (ki.boundary) {
+            bool real = false;
+            for (long e = first; e < last && !real; ++e) real = !kinematics_[neighbours_[e].k].boundary;
+            if (!real) {
+                si.velGrad = Matrix3r::Zero();
+                si.correction = Matrix3r::Identity();
+                continue;
+            }
+        }
         Matrix3r moment = Matrix3r::Zero(), sum = Matrix3r::Zero();
         Vector3r zeroth = Vector3r::Zero();
         bool damagedNearby = ki.damaged;
@@ -570,7 +650,7 @@ long SphStressEngine::fractureParticle(long k) {
     FracturingSphState& s = *p.state;
     const Vector3r normal = fractureNormals_[k];
     s.lastFractureNormal = normal;
-    const long first = rowStart_[k], last = rowStart_[k + 1];
+    const long first = rowStart_[k], last = rowEnd_[k];
     long severedNow = 0;
     // The particle joins the side it moves towards (relative to its neighbourhood);
     // pairs strictly on the other side are cut for good.
@@ -587,7 +667,10 @@ long SphStressEngine::fractureParticle(long k) {
         const bool farSide = hmsph::severs_interaction(q.state->pos - s.pos, normal, side);
         const bool otherHalf =
             q.state->joinedSide != 0 && q.state->joinedSide * q.state->lastFractureNormal.dot(joined) < -0.5;
-        if ((farSide || otherHalf) && insertSorted(s.severed, q.body->id)) ++severedNow;
+        if ((farSide || otherHalf) && insertSorted(s.severed, q.body->id)) {
+            ++severedNow;
+            cutPairs_.push_back({int(k), neighbours_[e].k});
+        }
     }
     return severedNow + cutPairsAcrossPlane(k, normal);
 }
@@ -599,7 +682,7 @@ long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
     const Particle& p = particles_[k];
     const Vector3r& x = p.state->pos;
     const Real reach = p.material->crackCutRadius * p.shape->spacing;
-    const long first = rowStart_[k], last = rowStart_[k + 1];
+    const long first = rowStart_[k], last = rowEnd_[k];
     long severedNow = 0;
     for (long a = first; a < last; ++a) {
         const Particle& qa = particles_[neighbours_[a].k];
@@ -613,7 +696,10 @@ long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
             if ((xb - xa).norm() >= qa.shape->smoothingLength + qb.shape->smoothingLength) continue; // not a pair
             const Real da = xa.dot(normal), db = xb.dot(normal);
             const Vector3r crossing = xa + (da / (da - db)) * (xb - xa); // on the plane
-            if (crossing.norm() < reach && insertSorted(qa.state->severed, qb.body->id)) ++severedNow;
+            if (crossing.norm() < reach && insertSorted(qa.state->severed, qb.body->id)) {
+                ++severedNow;
+                cutPairs_.push_back({neighbours_[a].k, neighbours_[b].k});
+            }
         }
     }
     return severedNow;
@@ -647,7 +733,8 @@ void SphStressEngine::pairForces(int threads) {
         const long* slot = slots_.data() + 2 * chunkOffset_[t];
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             const Pair& p = chunks_[t][q];
-            if (!p.phys) { // two virtual particles: no force
+            if (p.k1 < 0) continue; // dropped
+            if (!p.phys) {          // two virtual particles: no force
                 rowForces_[slot[2 * q]] = rowForces_[slot[2 * q + 1]] = Vector3r::Zero();
                 continue;
             }
@@ -670,7 +757,7 @@ void SphStressEngine::pairForces(int threads) {
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();
-        for (long e = rowStart_[k]; e < rowStart_[k + 1]; ++e) force += rowForces_[e];
+        for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) force += rowForces_[e];
         scene->forces.addForce(particles_[k].body->id, force);
     }
 }

@@ -15,6 +15,8 @@ public:
     std::string colorBy = "damage";  // how the 3D view colours particles
     Real colorMin = 0, colorMax = 0; // range of the coloured field; equal: the range of this step
     Real maxSpeed = 0;               // stop above this particle speed [m/s]; 0: 10 x the largest p-wave speed
+    bool keepPairs = true;           // keep the pair list from step to step (False: collect it every step)
+    long nPairCollections = 0;       // steps that collected the pair list from the interactions
     // statistics of the last step (read-only)
     long nParticles = 0, nCracked = 0, nActiveCracks = 0, nFullyFractured = 0;
     long nInitiations = 0, nFullFractures = 0, nSevered = 0, nSolverFailures = 0; // cumulative
@@ -46,8 +48,16 @@ public:
         v(&SphStressEngine::colorMax, "colorMax", "Value of the coloured field shown red (see colorMin).");
         v(&SphStressEngine::maxSpeed, "maxSpeed",
           "Speed above which the run is stopped as unstable [m/s]; 0: 10 x the largest p-wave speed of the materials.");
+        v(&SphStressEngine::keepPairs, "keepPairs",
+          "Keep the list of pairs from step to step while no SPH pair is made, dropping from it the pairs that full "
+          "fractures cut, instead of collecting it from the interactions every step (False). The results are the "
+          "same bit for bit; False is slower where pairs are cut, and is there to check that.");
         using hmsph::reg::NoSave;
         using hmsph::reg::ReadOnly;
+        v(&SphStressEngine::nPairCollections, "nPairCollections",
+          "Steps at which the pair list was collected from the interactions, since the engine was made or loaded "
+          "(at the others it was kept).",
+          ReadOnly | NoSave);
         v(&SphStressEngine::nParticles, "nParticles", "SPH particles (real and virtual) at the last step.",
           ReadOnly | NoSave);
         v(&SphStressEngine::nCracked, "nCracked",
@@ -78,20 +88,21 @@ private:
     std::vector<Particle> lastParticles_; // those of the last step
     bool particlesChanged_ = true;        // particles_ differs from lastParticles_
     // This step's pairs within the kernel support, as compressed rows: the neighbours
-    // of particle k are neighbours_[rowStart_[k] .. rowStart_[k+1]).
+    // of particle k are neighbours_[rowStart_[k] .. rowEnd_[k]), in neighbour order. A row
+    // ends before the next one starts once pairs were dropped from the kept list.
     struct Neighbour {
         int k;             // index of the neighbour in particles_
         Vector3r gradient; // grad_i W_ij, as seen from the row's particle
         bool operator<(const Neighbour& o) const { return k < o.k; }
     };
     struct Pair {
-        int k1, k2;
+        int k1, k2; // k1 < 0: a pair dropped from the kept list (cut), no longer in the rows
         Vector3r gradient;
         SphPhys* phys;
         const SphGeom* geom;
     };
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
-    std::vector<long> rowStart_;
+    std::vector<long> rowStart_, rowEnd_;
     std::vector<Neighbour> neighbours_;
     std::vector<Vector3r> rowForces_;       // force on the row's particle from the neighbour (this step's, signed)
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
@@ -101,12 +112,14 @@ private:
     // rows are filled through these slots, without sorting.
     std::vector<std::pair<int, int>> lastKeys_;
     std::vector<long> slots_;
+    std::vector<long> entryPair_; // the inverse of slots_: row entry -> 2 x pair + (0 in k1's row, 1 in k2's)
     // Position, velocity and volume of every particle, copied once per step into one
     // contiguous array: the neighbour sums then read one cache line per neighbour.
     struct Kinematics {
         Vector3r pos, vel;
         Real volume;
-        bool damaged; // maxDamage > 0 at the start of the step
+        bool damaged;  // maxDamage > 0 at the start of the step
+        bool boundary; // a virtual particle
     };
     std::vector<Kinematics> kinematics_;
     // What the pair forces read of each particle, copied once after the stress update into
@@ -130,12 +143,19 @@ private:
         Real smoothingLength;
     };
     // The pair list of the last step is kept (only the kernel gradients are read again)
-    // while the particles, the number of interactions, SphGeom::changes() and the virtual
-    // pairs that are not cut stay the same.
-    unsigned long pairChanges_ = 0; // SphGeom::changes() when the list was collected
-    size_t interactionCount_ = 0;   // the interactions then
+    // while the particles stay the same, no SphGeom or SphPhys was made (SphPairLog) and
+    // the virtual pairs that are not cut stay the same. Pairs cut by a full fracture are
+    // then dropped from it (dropCutPairs) when every SphGeom and SphPhys destroyed since
+    // is one of theirs; otherwise it is collected again from the interactions.
+    unsigned long pairsMade_ = 0;               // SphPairLog::made() when the list was collected
+    unsigned long destructions_ = 0;            // SphPairLog's destructions when it was last checked
+    long virtualLive_ = 0;                      // the virtual pairs in the list (not dropped)
+    bool rowsCompact_ = false;                  // no pair dropped since the rows were sorted
+    std::vector<std::pair<int, int>> cutPairs_; // (k1, k2) cut by the full fractures since
     std::vector<Pair> uncutVirtualPairs_;
     void refreshPairs(int threads);
+    bool dropCutPairs(const std::vector<const void*>& destroyed);
+    void dropEntry(long entry, int row);
     // Threads of the loops over the chunks of the pair list: one per chunk of the
     // interactions (the last list, the virtual pairs, goes to one of them).
     int chunkThreads(int threads) const { return std::max(1, std::min(threads, int(chunks_.size()) - 1)); }

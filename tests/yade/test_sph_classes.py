@@ -228,6 +228,36 @@ def test_one_and_two_threads_give_the_same_cracks_and_stresses():
     assert np.array_equal(cracked_one, cracked_two)
 
 
+def test_keeping_the_pair_list_through_cuts_gives_the_run_that_collects_it_every_step():
+    # the engine drops the pairs that full fractures cut from its list instead of
+    # collecting the list again: the rows are the same, in the same order, so the run is
+    # the same bit for bit as one that collects the list at every step
+    results, counts = [], []
+    for keep in (False, True):
+        O.reset()
+        shrinking_bar(threads=2)
+        e = stress_engine()
+        e.keepPairs = keep
+        # steps after one that cut pairs, and those of them that kept the list
+        after_cut = kept_after_cut = last_severed = 0
+        for _ in range(400):
+            severed, collections = e.nSevered, e.nPairCollections
+            O.step()
+            if severed > last_severed:
+                after_cut += 1
+                kept_after_cut += e.nPairCollections == collections
+            last_severed = severed
+        results.append(snapshot())
+        counts.append((e.nPairCollections, e.nSevered, after_cut, kept_after_cut))
+    every, kept = results
+    for key in ("pos", "vel", "stress", "crack"):
+        assert np.array_equal(kept[key], every[key]), (key, relative_difference(kept[key], every[key]))
+    (c_every, cut_every, _, _), (c_kept, cut_kept, after_cut, kept_after_cut) = counts
+    assert c_every == 400 and cut_kept == cut_every > 100  # pairs were cut, the same ones
+    # the kept list went through most steps after a cut without a collection
+    assert after_cut >= 10 and kept_after_cut >= 0.8 * after_cut, (after_cut, kept_after_cut, c_kept)
+
+
 @pytest.mark.parametrize("suffix", [".xml", ".xml.bz2", ".bin"])
 def test_every_class_survives_save_and_load(tmp_path, suffix):
     mat = hs.material(tensileStrength=900.0, kernel="WendlandC2", label="clay")

@@ -110,6 +110,12 @@ def test_pairs_of_two_virtual_particles_are_the_engines_own_and_count_in_the_sum
     assert np.max(np.abs(np.array(me.correction) - b_all)) < 1e-9 * np.max(np.abs(b_all))
     # (without its virtual neighbours the moment would be another: the test can tell)
     assert np.max(np.abs(m_all - m_real_only)) > 0.5 * np.max(np.abs(m_all))
+    # the bottom layer is 3 dx below the first real one, beyond the support 2h = 2.6 dx: in
+    # no pair that carries a force, it gets no correction and no velocity gradient
+    deep = O.bodies[ids[(3, 3, 0)]].state
+    assert np.array_equal(np.array(deep.correction), np.eye(3))
+    assert np.array_equal(np.array(deep.velGrad), np.zeros((3, 3)))
+    assert np.max(np.abs(np.array(me.correction) - np.eye(3))) > 0.05
 
 
 def test_the_engine_sees_pairs_cut_and_made_again_between_steps():
