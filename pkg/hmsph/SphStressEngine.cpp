@@ -210,7 +210,7 @@ bool SphStressEngine::dropCutPairs(const std::vector<const void*>& destroyed) {
     for (const auto& c : cutPairs_) {
         const auto first = neighbours_.begin() + rowStart_[c.first], last = neighbours_.begin() + rowEnd_[c.first];
         const auto at = std::lower_bound(first, last, Neighbour{c.second, Vector3r::Zero()});
-        if (at == last || at->k != c.second) return false;
+        if (at == last || at->k != c.second) continue; // not listed: cut from its other end before, or no pair
         drop.push_back(entryPair_[at - neighbours_.begin()] / 2);
     }
     std::sort(drop.begin(), drop.end());

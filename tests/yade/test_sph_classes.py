@@ -301,7 +301,8 @@ def test_every_class_survives_save_and_load(tmp_path, suffix):
         "nActiveCracks",
         "nFullyFractured",
         "maxDamage",
-    )  # not saved: of the last step
+        "nPairCollections",
+    )  # not saved: of the last step, or since the engine was loaded
     for e, d in list(zip(O.engines, engines))[3:6]:  # the plugin's engines (YADE's own hold object addresses)
         assert {k: v for k, v in e.dict().items() if k not in statistics} == {
             k: v for k, v in d.items() if k not in statistics
