@@ -417,7 +417,7 @@ public:
         SphPairLog::destroyed(this);
     }
     // How many SphGeoms this process has made and destroyed so far: while it stays the same,
-    // no SPH pair was created or erased, and SphStressEngine keeps its list of pairs.
+    // no SPH pair was created or erased, and SphMoistureEngine keeps its list of pairs.
     static std::atomic<unsigned long>& changes();
     HMSPH_CLASS(SphGeom, IGeom,
                 "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, updated every step.")
