@@ -386,6 +386,7 @@ public:
 // pair while it is within the kernel support (2h); the Law2 functor evaluates the
 // kernel (its type is a material property, known from the SphPhys) and the force.
 // ---------------------------------------------------------------------------------
+
 // The SphGeoms and SphPhys this process made, as a count, and the addresses of those it
 // destroyed, as a log. SphStressEngine keeps its list of pairs from step to step: while
 // none was made, the log says which of the listed pairs are gone, and the rest are alive.
