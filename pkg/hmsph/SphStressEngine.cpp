@@ -199,11 +199,11 @@ void SphStressEngine::collectPairs(int threads) {
 }
 
 // Drops the pairs cut since the list was made (cutPairs_) from the list and its rows, if
-// every SphGeom and SphPhys destroyed since (`destroyed`) is one of theirs: the other
-// listed pairs are then alive, and the rows are those a new collection would give, in
-// the same order. Returns false, changing nothing, if not (or if the virtual pairs that
-// are not cut are not the listed ones less the dropped).
-bool SphStressEngine::dropCutPairs(const std::vector<const void*>& destroyed) {
+// every SphGeom and SphPhys destroyed since (`destroyed`, sorted here) is one of theirs:
+// the other listed pairs are then alive, and the rows are those a new collection would
+// give, in the same order. Returns false, changing only the order of `destroyed`, if not
+// (or if the virtual pairs that are not cut are not the listed ones less the dropped).
+bool SphStressEngine::dropCutPairs(std::vector<const void*>& destroyed) {
     if (cutPairs_.empty() && destroyed.empty()) return long(uncutVirtualPairs_.size()) == virtualLive_;
     std::vector<long> drop; // pair indices in the list
     drop.reserve(cutPairs_.size());
@@ -219,8 +219,7 @@ bool SphStressEngine::dropCutPairs(const std::vector<const void*>& destroyed) {
         const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
         return chunks_[t][i - chunkOffset_[t]];
     };
-    std::vector<const void*> gone(destroyed);
-    std::sort(gone.begin(), gone.end());
+    std::sort(destroyed.begin(), destroyed.end());
     size_t theirs = 0;
     long virtualDropped = 0;
     for (long i : drop) {
@@ -229,10 +228,10 @@ bool SphStressEngine::dropCutPairs(const std::vector<const void*>& destroyed) {
             ++virtualDropped;
             continue;
         }
-        theirs += std::binary_search(gone.begin(), gone.end(), static_cast<const void*>(p.geom));
-        theirs += std::binary_search(gone.begin(), gone.end(), static_cast<const void*>(p.phys));
+        theirs += std::binary_search(destroyed.begin(), destroyed.end(), static_cast<const void*>(p.geom));
+        theirs += std::binary_search(destroyed.begin(), destroyed.end(), static_cast<const void*>(p.phys));
     }
-    if (theirs != gone.size() || virtualLive_ - virtualDropped != long(uncutVirtualPairs_.size())) return false;
+    if (theirs != destroyed.size() || virtualLive_ - virtualDropped != long(uncutVirtualPairs_.size())) return false;
     for (long i : drop) {
         Pair& p = pairAt(i);
         dropEntry(slots_[2 * i], p.k1);

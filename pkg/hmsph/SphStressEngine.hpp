@@ -154,7 +154,7 @@ private:
     std::vector<std::pair<int, int>> cutPairs_; // (k1, k2) cut by the full fractures since
     std::vector<Pair> uncutVirtualPairs_;
     void refreshPairs(int threads);
-    bool dropCutPairs(const std::vector<const void*>& destroyed);
+    bool dropCutPairs(std::vector<const void*>& destroyed);
     void dropEntry(long entry, int row);
     // Threads of the loops over the chunks of the pair list: one per chunk of the
     // interactions (the last list, the virtual pairs, goes to one of them).
