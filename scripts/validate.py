@@ -29,8 +29,8 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
-The damping study (0.3 / 0.6 / 0.8 at the default ramp) and the seed study (strength
-fields 1, 2, 3) are tabulated, not asserted.
+The damping study (0.3 / 0.6 / 0.8 at the default ramp and at the converged one, 1.2 s) and
+the seed study (strength fields 1, 2, 3) are tabulated, not asserted.
 
 A case that has no folder in --out but a row in --previous (a results.json of this
 script, by default doc/data's latest) is taken from there, marked *, with the commit it
@@ -91,6 +91,12 @@ def cases(quick: bool) -> dict:
             c[f"bar-h8-ramp{ramp:g}-seed{seed}"] = ("bar", {"thickness": 8, "duration": ramp, "seed": seed})
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
+    # the same at the converged ramp
+    for damping in (0.3, 0.8):
+        c[f"bar-h8-ramp1.2-damping{damping:g}"] = (
+            "bar",
+            {"thickness": 8, "duration": 1.2, "damping": damping},
+        )
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
     # the base zone and the energy per crack area at two spacings, on a shorter bar
     c["bar-h8-L100"] = ("bar", {"thickness": 8, "length": 100})

@@ -1,0 +1,98 @@
+"""hmsph.analysis.delamination on a synthetic disc of known fields."""
+
+import numpy as np
+import pytest
+
+from hmsph.analysis import delamination as dl
+
+SIG_T = 4000.0
+
+
+def disc(layers=3, radius=0.03, dx=0.002):
+    """A square lattice cut to a disc, `layers` high; returns the reference positions
+    and their radius."""
+    m = int(round(radius / dx))
+    g = dx * np.arange(-m, m + 1)  # symmetric about 0: the mean is the axis
+    x, y = np.meshgrid(g, g)
+    keep = np.hypot(x, y) <= radius + 1e-12
+    xy = np.c_[x[keep], y[keep]] + [0.1, 0.2]  # off the origin: radii from the disc's axis
+    ref = np.vstack([np.c_[xy, np.full(len(xy), 0.001 + k * dx)] for k in range(layers)])
+    return ref, np.hypot(ref[:, 0] - 0.1, ref[:, 1] - 0.2)
+
+
+def test_layers_groups_heights_within_the_tolerance():
+    heights, index = dl.layers(np.array([0.003, 0.001, 0.0010000001, 0.002]))
+    np.testing.assert_allclose(heights, [0.001, 0.002, 0.003])
+    assert index.tolist() == [2, 0, 0, 1]
+
+
+def test_frame_measures_reads_the_stresses_damage_and_fractures_where_they_were_put():
+    ref, r = disc()
+    n, rmax = len(ref), r.max()
+    z = ref[:, 2]
+    top, bottom = z == z.max(), z == z.min()
+    stress = np.zeros((n, 3, 3))
+    # in-plane: 0.6 sig_t (sxx) and 0.2 sig_t (syy) at the top, 0.3 / 0.3 at the bottom
+    stress[top, 0, 0], stress[top, 1, 1] = 0.6 * SIG_T, 0.2 * SIG_T
+    stress[bottom, 0, 0] = stress[bottom, 1, 1] = 0.3 * SIG_T
+    # a radial shear of 0.7 sig_t on the bottom: s_xz, s_yz = 0.7 sig_t e_r
+    er = (ref[:, :2] - [0.1, 0.2]) / np.maximum(r, 1e-30)[:, None]
+    stress[bottom, 0, 2] = stress[bottom, 2, 0] = 0.7 * SIG_T * er[bottom, 0]
+    stress[bottom, 1, 2] = stress[bottom, 2, 1] = 0.7 * SIG_T * er[bottom, 1]
+    damage = np.zeros(n)
+    rim = bottom & (r > 0.79 * rmax)  # beyond 0.8 R, with a margin for round-off
+    damage[rim] = 0.1  # the whole rim of the bottom layer damaged, below the crack rule
+    fractures = np.zeros(n, int)
+    fractures[bottom & (r <= 0.4 * rmax)] = 1  # its centre fully fractured
+    damage[top & (r <= 0.25 * rmax)] = 0.5  # the top cracked within R / 4
+    m = dl.frame_measures(ref, stress, damage, fractures, SIG_T)
+    assert m["top_centre_stress"] == pytest.approx(0.4)
+    assert m["bottom_centre_stress"] == pytest.approx(0.3)
+    assert m["bottom_damaged_rim"] == pytest.approx(1.0)
+    assert m["bottom_damaged_centre"] == pytest.approx(0.0)  # fractured there, but never damaged
+    assert m["rim_shear"] == pytest.approx(0.7)
+    assert m["top_cracked"] == pytest.approx((top & (r <= 0.25 * rmax)).sum() / top.sum())
+    share = (bottom & (r <= 0.4 * rmax)).sum() / bottom.sum()
+    assert m["layer_fully_fractured"] == pytest.approx([share, 0.0, 0.0])
+
+
+def test_frame_measures_names_what_is_wrong():
+    ref, _ = disc(layers=2)
+    n = len(ref)
+    with pytest.raises(ValueError, match="tensile_strength"):
+        dl.frame_measures(ref, np.zeros((n, 3, 3)), np.zeros(n), np.zeros(n), 0)
+    with pytest.raises(ValueError, match="same"):
+        dl.frame_measures(ref, np.zeros((n - 1, 3, 3)), np.zeros(n), np.zeros(n), SIG_T)
+
+
+def frame(top, rim, centre, shrinkage, cracked=0.0):
+    return {
+        "top_centre_stress": top,
+        "bottom_damaged_rim": rim,
+        "bottom_damaged_centre": centre,
+        "shrinkage": shrinkage,
+        "top_cracked": cracked,
+        "layer_fully_fractured": [0.5, 0.0],
+    }
+
+
+def test_history_finds_the_peak_and_whether_the_rim_gave_way_first():
+    frames = [
+        frame(0.2, 0.0, 0.0, -0.001),
+        frame(0.5, 0.6, 0.1, -0.002),
+        frame(0.6, 1.0, 0.4, -0.003),
+        frame(0.3, 1.0, 0.9, -0.004, cracked=0.01),
+    ]
+    h = dl.history(frames)
+    assert h["peak_top_centre_stress"] == pytest.approx(0.6)
+    assert h["shrinkage_at_peak"] == pytest.approx(-0.003)
+    assert h["final_top_centre_stress"] == pytest.approx(0.3)
+    assert (h["rim_frame"], h["centre_frame"], h["rim_first"]) == (1, 3, True)
+    assert h["final_top_cracked"] == pytest.approx(0.01)
+    # the centre first: not rim_first
+    frames[1]["bottom_damaged_centre"] = 0.7
+    frames[1]["bottom_damaged_rim"] = 0.2
+    h = dl.history(frames)
+    assert (h["rim_frame"], h["centre_frame"], h["rim_first"]) == (2, 1, False)
+    with pytest.raises(ValueError):
+        dl.history([])
