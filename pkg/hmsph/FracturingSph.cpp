@@ -269,12 +269,6 @@ bool SphPairLog::destroyedSince(unsigned long since, std::vector<const void*>& o
     return true;
 }
 
-// ---------------------------------------------------------------- SphGeom
-std::atomic<unsigned long>& SphGeom::changes() {
-    static std::atomic<unsigned long> count{0};
-    return count;
-}
-
 // ---------------------------------------------------------------- Ig2
 bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
                                              const State& st2, const Vector3r& shift2, const bool& force,

@@ -388,8 +388,9 @@ public:
 // ---------------------------------------------------------------------------------
 
 // The SphGeoms and SphPhys this process made, as a count, and the addresses of those it
-// destroyed, as a log. SphStressEngine keeps its list of pairs from step to step: while
-// none was made, the log says which of the listed pairs are gone, and the rest are alive.
+// destroyed, as a log. SphStressEngine and SphMoistureEngine keep their lists of pairs
+// from step to step: while none was made, the log says which of the listed pairs are gone,
+// and the rest are alive.
 struct SphPairLog {
     static std::atomic<unsigned long>& made();
     static void destroyed(const void* object); // from the destructors
@@ -410,16 +411,9 @@ public:
 
     SphGeom() {
         createIndex();
-        ++changes();
         ++SphPairLog::made();
     }
-    ~SphGeom() override {
-        ++changes();
-        SphPairLog::destroyed(this);
-    }
-    // How many SphGeoms this process has made and destroyed so far: while it stays the same,
-    // no SPH pair was created or erased, and SphMoistureEngine keeps its list of pairs.
-    static std::atomic<unsigned long>& changes();
+    ~SphGeom() override { SphPairLog::destroyed(this); }
     HMSPH_CLASS(SphGeom, IGeom,
                 "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, updated every step.")
     HMSPH_INDEXABLE(SphGeom, IGeom)

@@ -89,17 +89,11 @@ void SphMoistureEngine::collect() {
 void SphMoistureEngine::collectPairs() {
     static const int geomIndex = SphGeom().getClassIndex();
     const auto& bodies = scene->bodies->body;
-    struct Entry {
-        int id1, id2; // body ids, id1 real
-        hmsph::DiffusionPair pair;
-        Real moment;
-        bool operator<(const Entry& o) const { return id1 != o.id1 ? id1 < o.id1 : id2 < o.id2; }
-    };
-    std::vector<Entry> entries;
-    shepard_.assign(real_.size(), 0.0);
+    entries_.clear();
+    selfShepard_.assign(real_.size(), 0.0);
     for (size_t i = 0; i < real_.size(); ++i) {
         const Particle& p = real_[i];
-        shepard_[i] = volume_[i] * SphPhys::pairKernel(*p.material, p.smoothingLength, p.smoothingLength).value(0);
+        selfShepard_[i] = volume_[i] * SphPhys::pairKernel(*p.material, p.smoothingLength, p.smoothingLength).value(0);
     }
     for (const shared_ptr<Interaction>& I : scene->interactions->linIntrs) {
         if (!I || !I->isReal() || I->geom->getClassIndex() != geomIndex) continue;
@@ -121,8 +115,6 @@ void SphMoistureEngine::collectPairs() {
         const Real va = std::pow(static_cast<const SphParticle&>(*ba.shape).spacing, 3);
         const Real vb = std::pow(static_cast<const SphParticle&>(*bb.shape).spacing, 3);
         const Real wab = kernel.value(r.norm());
-        shepard_[valueOf_[a]] += vb * wab;
-        if (!oneSided) shepard_[valueOf_[b]] += va * wab;
         int i = valueOf_[a], j = valueOf_[b];
         int id1 = a, id2 = b;
         if (!oneSided && id2 < id1) std::swap(id1, id2), std::swap(i, j);
@@ -132,15 +124,45 @@ void SphMoistureEngine::collectPairs() {
         // half the weight each: exactly conservative even when the current positions keep
         // one twin within the support and not the other.
         const Real share = oneSided ? 0.5 : 1.0;
-        entries.push_back({id1, id2, {i, j, share * va * vb * f, false}, share * va * vb * f * r.squaredNorm() / 6});
+        entries_.push_back({id1,
+                            id2,
+                            {i, j, share * va * vb * f, false},
+                            share * va * vb * f * r.squaredNorm() / 6,
+                            &g,
+                            valueOf_[a],
+                            oneSided ? -1 : valueOf_[b],
+                            vb * wab,
+                            va * wab});
     }
     // the order of the interaction container is not the same from run to run: sort
-    std::sort(entries.begin(), entries.end());
-    pairs_.resize(entries.size());
-    std::vector<Real> moment(entries.size());
-    for (size_t p = 0; p < entries.size(); ++p) {
-        pairs_[p] = entries[p].pair;
-        moment[p] = entries[p].moment;
+    std::sort(entries_.begin(), entries_.end());
+    finishPairs();
+}
+
+// Drops the entries whose SphGeom is among the `destroyed` addresses (sorted here).
+// Returns whether one was.
+bool SphMoistureEngine::dropPairs(std::vector<const void*>& destroyed) {
+    std::sort(destroyed.begin(), destroyed.end());
+    const auto gone = [&](const Entry& e) { return std::binary_search(destroyed.begin(), destroyed.end(), e.geom); };
+    const auto end = std::remove_if(entries_.begin(), entries_.end(), gone);
+    if (end == entries_.end()) return false;
+    entries_.erase(end, entries_.end());
+    finishPairs();
+    return true;
+}
+
+// The pairs, their normalisation and the kernel sums, in the entries' order (the sums
+// then do not depend on the interactions' order).
+void SphMoistureEngine::finishPairs() {
+    shepard_ = selfShepard_;
+    pairs_.resize(entries_.size());
+    std::vector<Real> moment(entries_.size());
+    for (size_t p = 0; p < entries_.size(); ++p) {
+        const Entry& e = entries_[p];
+        pairs_[p] = e.pair;
+        moment[p] = e.moment;
+        shepard_[e.s1] += e.w1;
+        if (e.s2 >= 0) shepard_[e.s2] += e.w2;
     }
     norm_ = hmsph::diffusion_normalisation(pairs_, moment, volume_);
 }
@@ -233,12 +255,19 @@ void SphMoistureEngine::action() {
     check();
     std::vector<const Body*> bodies(real_.size());
     for (size_t i = 0; i < real_.size(); ++i) bodies[i] = real_[i].body;
-    const unsigned long changes = SphGeom::changes().load();
-    if (changes != pairChanges_ || scene->interactions->linIntrs.size() != interactionCount_ ||
-        scene->bodies->body.size() != bodyCount_ || bodies != lastBodies_) {
+    // The pair list: kept while the real particles are the same and no SPH pair was made,
+    // less the pairs whose interaction was erased since; else collected again.
+    const unsigned long made = SphPairLog::made().load();
+    std::vector<const void*> destroyed;
+    const bool logged = SphPairLog::destroyedSince(destructions_, destroyed, destructions_);
+    const bool same = collected_ && scene->bodies->body.size() == bodyCount_ && bodies == lastBodies_;
+    if (keepPairs && same && made == pairsMade_ && logged) {
+        if (!destroyed.empty() && dropPairs(destroyed)) severedCount_ = -1;
+    } else {
         collectPairs();
-        pairChanges_ = changes;
-        interactionCount_ = scene->interactions->linIntrs.size();
+        collected_ = true;
+        pairsMade_ = made;
+        ++nPairCollections;
         bodyCount_ = scene->bodies->body.size();
         lastBodies_ = bodies;
         severedCount_ = -1;

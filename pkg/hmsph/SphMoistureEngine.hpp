@@ -18,6 +18,7 @@ public:
     Real crackDrying = 1;            // evaporation through crack faces, x that of the surface [-]
     bool shrinkage = true;           // set the shrinkage eigenstrain from the water content
     Real stability = 0.5;            // fraction of the largest stable substep [-]
+    bool keepPairs = true;           // keep the pair list while no SPH pair is made (False: collect it every step)
     // read-only
     Real dryingTime = 0;       // [s]
     Real evaporated = 0;       // [kg]
@@ -26,6 +27,7 @@ public:
     Real surfaceArea = 0;      // [m^2]
     Real crackArea = 0;        // [m^2]
     long substeps = 0;
+    long nPairCollections = 0; // steps that collected the pair list from the interactions
 
     HMSPH_CLASS(
         SphMoistureEngine, GlobalEngine,
@@ -70,6 +72,11 @@ public:
         v(&SphMoistureEngine::stability, "stability",
           "Substep as a fraction of the largest step that keeps every new w a convex combination of the old ones [-], "
           "in (0, 1].");
+        v(&SphMoistureEngine::keepPairs, "keepPairs",
+          "Keep the list of pairs from step to step while no SPH pair is made, dropping from it the pairs whose "
+          "interaction was erased (cut by a fracture, or out of the kernel support), instead of collecting it from the "
+          "interactions at every step that erased one (False). The results are the same bit for bit; False is slower "
+          "where pairs are cut, and is there to check that.");
         v(&SphMoistureEngine::dryingTime, "dryingTime", "Drying time so far [s].", ReadOnly);
         v(&SphMoistureEngine::evaporated, "evaporated", "Water mass evaporated so far [kg].", ReadOnly);
         v(&SphMoistureEngine::water, "water", "Water mass in the real particles at the last step [kg].", ReadOnly);
@@ -78,6 +85,10 @@ public:
         v(&SphMoistureEngine::surfaceArea, "surfaceArea", "Drying surface (sum of dryingArea) [m^2].", ReadOnly);
         v(&SphMoistureEngine::crackArea, "crackArea", "Crack faces (sum of crackFaceArea) [m^2].", ReadOnly);
         v(&SphMoistureEngine::substeps, "substeps", "Diffusion substeps of the last step.", ReadOnly);
+        v(&SphMoistureEngine::nPairCollections, "nPairCollections",
+          "Steps at which the pair list was collected from the interactions, since the engine was made or loaded "
+          "(at the others it was kept).",
+          ReadOnly | hmsph::reg::NoSave);
     }
     void postLoad();
     void action() override;
@@ -92,18 +103,36 @@ private:
     std::vector<Particle> real_; // the real SPH particles
     std::vector<int> valueOf_;   // body id -> index in real_ of the particle whose w it has, -1 none
     std::vector<int> imageOf_;   // body id -> 1 if it is a virtual particle with a mirror
+    // A pair of the list, from the interaction (geom) it was collected from.
+    struct Entry {
+        int id1, id2; // body ids, id1 real
+        hmsph::DiffusionPair pair;
+        Real moment;
+        const void* geom; // the interaction's SphGeom when the list was collected
+        // its terms of the kernel sums: w1 to shepard_[s1], w2 to shepard_[s2] (s2 -1: none)
+        int s1, s2;
+        Real w1, w2;
+        bool operator<(const Entry& o) const { return id1 != o.id1 ? id1 < o.id1 : id2 < o.id2; }
+    };
+    std::vector<Entry> entries_;    // sorted by body ids: the list's order whatever the interactions' order
+    std::vector<Real> selfShepard_; // V_i W(0) of each real particle
     std::vector<hmsph::DiffusionPair> pairs_;
     std::vector<Real> norm_, volume_, dryDensity_, solidMass_;
     std::vector<Real> shepard_;               // sum_j V_j W_ij over the pairs (and itself), at the reference positions
     std::vector<hmsph::DiffusivityLaw> laws_; // one per material
     std::vector<int> lawOf_;                  // per real particle: its material's law in laws_
     std::vector<const Body*> lastBodies_;     // real_'s bodies when the pairs were collected
-    // the state of the lists: rebuilt when one of these changes
-    unsigned long pairChanges_ = ~0ul;
-    size_t interactionCount_ = 0, bodyCount_ = 0;
+    // The pair list is kept while the real particles stay the same and no SphGeom or SphPhys
+    // is made (SphPairLog); the entries whose SphGeom was destroyed since leave it.
+    size_t bodyCount_ = 0;
+    bool collected_ = false;
+    unsigned long pairsMade_ = 0;    // SphPairLog::made() when the list was collected
+    unsigned long destructions_ = 0; // SphPairLog's destructions when they were last read
     long severedCount_ = -1;
     void collect();
     void collectPairs();
+    bool dropPairs(std::vector<const void*>& destroyed);
+    void finishPairs(); // pairs_, norm_ and shepard_ from entries_
     void crackFaces();
     void check() const;
 };

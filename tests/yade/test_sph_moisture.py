@@ -340,3 +340,34 @@ def test_water_dependent_properties_set_the_time_step_and_stay_the_material_s_at
         O.run(150, True)
         runs.append([tuple(s.stress.row(0)) + (s.maxDamage,) for s in _real()])
     assert runs[0] == runs[1]
+
+
+def test_keeping_the_pair_list_through_cuts_gives_the_run_that_collects_it_every_step():
+    """The engine drops the pairs whose interaction was erased (here: cut by fractures)
+    from its list instead of collecting the list again: the drying is the same bit for
+    bit as with a list collected at every step."""
+    from sph_cases import stress_engine
+
+    results = []
+    for keep in (False, True):
+        O.reset()
+        _bar(length=0.04, width=0.008, thickness=0.006, dx=0.002)
+        # a fast shrinkage ramp cracks the bar within a few hundred steps; the drying, fast
+        # too, makes a water field that the pairs carry
+        moisture = w.SphMoistureEngine(evaporationFlux=1e-3, shrinkage=False, timeScale=1e4, keepPairs=keep)
+        shrink = w.SphShrinkageEngine(finalShrinkage=-0.04, duration=0.02)
+        O.engines = hs.engines(damping=0.6, shrinkage=shrink, moisture=moisture)
+        cutting_steps = 0
+        for _ in range(400):
+            severed = stress_engine().nSevered
+            O.step()
+            cutting_steps += stress_engine().nSevered > severed
+        fields = np.array([(s.waterContent, s.crackFaceArea, s.shrinkageTarget) for s in _real()])
+        counts = (moisture.nPairCollections, stress_engine().nSevered, cutting_steps, moisture.crackArea)
+        results.append((fields,) + counts)
+    (every, c_every, cut_every, _, _), (kept, c_kept, cut_kept, cutting_steps, crack_area) = results
+    assert cut_kept == cut_every > 100 and cutting_steps >= 10 and crack_area > 0  # pairs were cut, faces dry
+    assert np.ptp(kept[:, 0]) > 0.005 and kept[:, 0].min() > 0.1  # a water field, above the residual
+    assert np.array_equal(kept, every)
+    # collected at every step, or once (the first step) while pairs were cut at many
+    assert (c_every, c_kept) == (400, 1)
