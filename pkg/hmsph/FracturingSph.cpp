@@ -328,7 +328,7 @@ bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<
     if (g.severed || g.distance >= g.support) return false; // out of the kernel support, or cut: remove the pair
     const hmsph::Kernel kernel = ph.makeKernel();
     g.kernelValue = kernel.value(g.distance);
-    g.kernelGradient = kernel.gradient(g.rij);
+    g.kernelGradient = kernel.gradient(g.rij, g.distance); // distance = |rij| (Ig2)
     return true;
 }
 

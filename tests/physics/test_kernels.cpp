@@ -113,6 +113,22 @@ TEST(Kernels, GradientIsAntisymmetricBitForBit) {
     }
 }
 
+TEST(Kernels, GradientWithAGivenDistanceIsTheSameBitForBitAndUsesThatDistance) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-2.2e-3, 2.2e-3);
+    for (KernelType t : kTypes) {
+        const Kernel w(t, 1.2e-3);
+        for (int i = 0; i < 1000; ++i) {
+            const Vector3 r(u(rng), u(rng), u(rng));
+            const Vector3 g = w.gradient(r), given = w.gradient(r, r.norm());
+            for (int a = 0; a < 3; ++a) EXPECT_EQ(given(a), g(a));
+        }
+        // the distance given sets the magnitude: beyond the support, zero
+        EXPECT_EQ(w.gradient(Vector3(1e-4, 0, 0), 2.5e-3).norm(), 0.0);
+        EXPECT_GT(w.gradient(Vector3(1e-4, 0, 0), 1e-4).norm(), 0.0);
+    }
+}
+
 TEST(Kernels, GradientMatchesFiniteDifferenceOfValue) {
     for (KernelType t : kTypes) {
         const double h = 1e-3;

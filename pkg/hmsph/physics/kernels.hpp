@@ -37,7 +37,9 @@ public:
     /// dW/dr [1/m^4] (non-positive).
     double derivative(double r) const;
     /// grad_i W_ij for r_ij = x_i - x_j [1/m^4]. Zero at r = 0 and for r >= 2h.
-    Vector3 gradient(const Vector3& r_ij) const;
+    Vector3 gradient(const Vector3& r_ij) const { return gradient(r_ij, r_ij.norm()); }
+    /// The same, with r = |r_ij| known (the same bits as gradient(r_ij) when r is r_ij.norm()).
+    Vector3 gradient(const Vector3& r_ij, double r) const;
 
 private:
     [[noreturn]] static void invalid_smoothing_length(double h);
@@ -86,8 +88,7 @@ inline double Kernel::derivative(double r) const {
     return derivative_factor_ * (-5.0 * q * a * a * a);
 }
 
-inline Vector3 Kernel::gradient(const Vector3& r_ij) const {
-    const double r = r_ij.norm();
+inline Vector3 Kernel::gradient(const Vector3& r_ij, double r) const {
     const double q = r * inv_h_;
     if (q >= 2.0) return Vector3::Zero();
     // grad = (dW/dr / r) r_ij, with (dW/dr)/r = derivative_factor / h * (f'(q)/q): no 1/r.
