@@ -29,8 +29,12 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
-The damping study (0.3 / 0.6 / 0.8 at the default ramp and at the converged one, 1.2 s) and
-the seed study (strength fields 1, 2, 3) are tabulated, not asserted.
+- ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
+  damping 0.6 -> 0.3 and 0.6 -> 0.8 moves the count and the mean spacing, each the mean
+  over the strength fields 1, 2 and 3, by at most 10 % (as for the rate trends).
+
+The damping study at the default ramp (0.3 / 0.6 / 0.8, one strength field) and the seed
+study (strength fields 1, 2, 3) are tabulated, not asserted.
 
 A case that has no folder in --out but a row in --previous (a results.json of this
 script, by default doc/data's latest) is taken from there, marked *, with the commit it
@@ -91,12 +95,13 @@ def cases(quick: bool) -> dict:
             c[f"bar-h8-ramp{ramp:g}-seed{seed}"] = ("bar", {"thickness": 8, "duration": ramp, "seed": seed})
     c["bar-h8-damping0.3"] = ("bar", {"thickness": 8, "damping": 0.3})
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
-    # the same at the converged ramp
+    # the same at the converged ramp, on the strength fields 1, 2 and 3
     for damping in (0.3, 0.8):
-        c[f"bar-h8-ramp1.2-damping{damping:g}"] = (
-            "bar",
-            {"thickness": 8, "duration": 1.2, "damping": damping},
-        )
+        for seed in (1, 2, 3):
+            opts = {"thickness": 8, "duration": 1.2, "damping": damping}
+            if seed > 1:
+                opts["seed"] = seed
+            c[f"bar-h8-ramp1.2-damping{damping:g}" + (f"-seed{seed}" if seed > 1 else "")] = ("bar", opts)
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
     # the 16 mm bar at dx = 1.4 mm at two ramps (and a row of the spacing study)
     c["bar-h16-dx1.4"] = ("bar", {"thickness": 16, "spacing": 1.4})
@@ -116,6 +121,14 @@ def ramp_fields(ramp: str) -> list:
     return [name, f"{name}-seed2", f"{name}-seed3"]
 
 
+def damping_fields(damping: str) -> list:
+    """The default bar's cases at the converged ramp (1.2 s) and a damping ("0.6", the
+    default, "0.3", "0.8") on the strength fields 1, 2 and 3."""
+    return ramp_fields("1.2") if damping == "0.6" else [
+        f"bar-h8-ramp1.2-damping{damping}" + s for s in ("", "-seed2", "-seed3")
+    ]
+
+
 def trends(quick: bool) -> dict:
     """name -> the cases it needs."""
     if quick:
@@ -128,6 +141,8 @@ def trends(quick: bool) -> dict:
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
+        "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
+        "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
 
 
@@ -258,9 +273,16 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"; clods {clods} (each >= {MIN_CLODS}), junctions of degree 3 {_fmt(y, 2)} "
                 f"(each >= {MIN_DEGREE3_FRACTION:g})"
             )
-    elif name in ("rate", "rate-slower", "rate-slowest"):
+    elif name in ("rate", "rate-slower", "rate-slowest", "damping-lower", "damping-higher"):
         half = len(needed) // 2
         fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
+        if name.startswith("damping"):
+            change = (
+                f"damping {fast[0]['damping']:g} -> {slow[0]['damping']:g} at the "
+                f"{fast[0]['duration_s']:g} s ramp"
+            )
+        else:
+            change = f"ramp {fast[0]['duration_s']:g} -> {slow[0]['duration_s']:g} s"
         n = [[x["transverse_cracks"] for x in side] for side in (fast, slow)]
         s = [[x["transverse_spacing_mm"] for x in side] for side in (fast, slow)]
         mean_n = [sum(v) / len(v) for v in n]
@@ -269,7 +291,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
         ds, oks = _within(mean_s[1], mean_s[0], RATE_TOLERANCE)
         ok = okn and oks
         what = (
-            f"ramp {fast[0]['duration_s']:g} -> {slow[0]['duration_s']:g} s, {half} strength fields: counts "
+            f"{change}, {half} strength fields: counts "
             f"{n[0]} -> {n[1]}, mean {_fmt(mean_n[:1], 2)} -> {_fmt(mean_n[1:], 2)} ({_pct(dn)}); "
             f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
             f"tolerance {RATE_TOLERANCE:.0%}"

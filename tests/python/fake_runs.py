@@ -2,7 +2,9 @@
 read): a bar or disc of thickness h [mm] with n cracks."""
 
 
-def fake_summary(kind, h, n, *, spacing_mm=None, cif=0.1, length=None, duration=0.3, angle=1.0, lattice=0.0):
+def fake_summary(
+    kind, h, n, *, spacing_mm=None, cif=0.1, length=None, duration=0.3, angle=1.0, lattice=0.0, damping=0.6
+):
     area = 0.25 * 0.03 if kind == "bar" else 3.2e-3
     sp = 0.25 / (n + 1) if spacing_mm is None else spacing_mm * 1e-3
     return {
@@ -15,7 +17,7 @@ def fake_summary(kind, h, n, *, spacing_mm=None, cif=0.1, length=None, duration=
             "threads": 2,
             "spacing": 0.002,
             "duration": duration,
-            "damping": 0.6,
+            "damping": damping,
             "lattice_angle": lattice,
         },
         "first_crack_shrinkage": -0.003,
