@@ -29,6 +29,8 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
+- ``spacing-h16``: the 16 mm bar at dx = 2 and 1.4 mm: the crack count and the mean spacing
+  differ by at most 15 %;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
   damping 0.6 -> 0.3 and 0.6 -> 0.8 moves the count and the mean spacing, each the mean
   over the strength fields 1, 2 and 3, by at most 10 % (as for the rate trends).
@@ -71,6 +73,7 @@ _spec.loader.exec_module(study)
 RATE_TOLERANCE = 0.10
 PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-18.json"
 LATTICE_TOLERANCE = 0.15
+SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm
 ANGLE_TOLERANCE_DEG = 5.0
 MIN_CLODS = 3  # a polygonal network: several clods ...
 MIN_DEGREE3_FRACTION = 0.5  # ... bounded by cracks that meet mostly at T and Y junctions
@@ -141,6 +144,7 @@ def trends(quick: bool) -> dict:
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
+        "spacing-h16": ["bar-h16", "bar-h16-dx1.4"],
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -295,6 +299,16 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"{n[0]} -> {n[1]}, mean {_fmt(mean_n[:1], 2)} -> {_fmt(mean_n[1:], 2)} ({_pct(dn)}); "
             f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
             f"tolerance {RATE_TOLERANCE:.0%}"
+        )
+    elif name == "spacing-h16":
+        a, b = (rows[c] for c in needed)
+        dn, okn = _within(b["transverse_cracks"], a["transverse_cracks"], SPACING_TOLERANCE)
+        ds, oks = _within(b["transverse_spacing_mm"], a["transverse_spacing_mm"], SPACING_TOLERANCE)
+        ok = okn and oks
+        what = (
+            f"dx {a['spacing_mm']:g} -> {b['spacing_mm']:g} mm: count {a['transverse_cracks']} -> "
+            f"{b['transverse_cracks']} ({_pct(dn)}), mean spacing {_fmt([a['transverse_spacing_mm']])} -> "
+            f"{_fmt([b['transverse_spacing_mm']])} mm ({_pct(ds)}); tolerance {SPACING_TOLERANCE:.0%}"
         )
     elif name == "lattice":
         a, b = (rows[c] for c in needed)

@@ -166,3 +166,15 @@ def test_the_damping_trends_compare_seed_means_at_the_converged_ramp():
                      for k, n in enumerate(other)})
         v = validate.check("damping-higher", rows(spec), ["f0", "f1", "f2", "d0", "d1", "d2"])
         assert v["passed"] is passed and "damping 0.6 -> 0.8 at the 1.2 s ramp" in v["what"], v
+
+
+def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings():
+    assert validate.trends(False)["spacing-h16"] == ["bar-h16", "bar-h16-dx1.4"]
+    assert validate.cases(False)["bar-h16-dx1.4"] == ("bar", {"thickness": 16, "spacing": 1.4})
+    for spacing, passed in ((32.0, True), (33.0, False)):  # 28.5 mm at 2 mm: +12 % passes, +16 % fails
+        spec = {
+            "coarse": ("bar", 16, 5, {"spacing_mm": 28.5}),
+            "fine": ("bar", 16, 5, {"spacing_mm": spacing}),
+        }
+        v = validate.check("spacing-h16", rows(spec), ["coarse", "fine"])
+        assert v["passed"] is passed and "count 5 -> 5" in v["what"], v
