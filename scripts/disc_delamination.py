@@ -188,9 +188,11 @@ def commit() -> str:
 
 
 def main(argv=None) -> int:
-    args = argument_parser().parse_args(argv)
-    if not args.thickness > 0 or not args.spacing > 0:
-        raise ValueError("--thickness and --spacing must be positive")
+    parser = argument_parser()
+    args = parser.parse_args(argv)
+    for name in ("thickness", "spacing", "threads", "frames"):
+        if not getattr(args, name) > 0:
+            parser.error(f"--{name} must be positive, got {getattr(args, name)}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     res = {}

@@ -96,3 +96,31 @@ def test_history_finds_the_peak_and_whether_the_rim_gave_way_first():
     assert (h["rim_frame"], h["centre_frame"], h["rim_first"]) == (2, 1, False)
     with pytest.raises(ValueError):
         dl.history([])
+
+
+def test_the_script_s_statements_pass_on_the_measured_pattern_and_fail_when_the_top_cracks():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "scripts" / "disc_delamination.py"
+    spec = importlib.util.spec_from_file_location("disc_delamination", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+
+    def case(peak, final, cracked, layers, rim=1, centre=3):
+        return {"history": {"peak_top_centre_stress": peak, "shrinkage_at_peak": -0.0072,
+                            "final_top_centre_stress": final, "rim_frame": rim, "centre_frame": centre,
+                            "rim_first": rim < centre, "final_top_cracked": cracked,
+                            "final_layer_fully_fractured": layers}}
+
+    res = {
+        "bonded": case(0.57, 0.10, 0.0, [0.83, 0, 0, 0]),
+        "strong-bottom": case(0.87, 0.49, 0.0, [0, 0.42, 0.59, 0]),
+    }
+    assert all(ok for _, ok, _ in script.statements(res))
+    res["bonded"] = case(1.19, 1.02, 0.16, [0.53, 0, 0, 0])  # the 8 mm disc: its top cracks
+    failed = [text for text, ok, _ in script.statements(res) if not ok]
+    assert failed == ["bonded: the top's centre peaks below the tensile strength",
+                      "bonded: the top's centre relaxes to at most half its peak",
+                      "bonded: the top does not crack",
+                      "strong-bottom: the top's centre peaks higher than bonded, below the strength"]
