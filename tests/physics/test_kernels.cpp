@@ -99,31 +99,33 @@ TEST(Kernels, CompactSupportAndPositivity) {
     }
 }
 
-TEST(Kernels, GradientIsAntisymmetricBitForBit) {
-    std::mt19937 rng(7);
+// check(w, r) for both kernels (h = 1.2 mm) and 1000 random offsets r within 2.2 mm.
+template <class Check>
+void forRandomOffsets(unsigned seed, Check check) {
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-2.2e-3, 2.2e-3);
     for (KernelType t : kTypes) {
         const Kernel w(t, 1.2e-3);
-        for (int i = 0; i < 1000; ++i) {
-            const Vector3 r(u(rng), u(rng), u(rng));
-            const Vector3 g = w.gradient(r);
-            const Vector3 gm = w.gradient(-r);
-            for (int a = 0; a < 3; ++a) EXPECT_EQ(gm(a), -g(a));
-        }
+        for (int i = 0; i < 1000; ++i) check(w, Vector3(u(rng), u(rng), u(rng)));
     }
 }
 
+TEST(Kernels, GradientIsAntisymmetricBitForBit) {
+    forRandomOffsets(7, [](const Kernel& w, const Vector3& r) {
+        const Vector3 g = w.gradient(r);
+        const Vector3 gm = w.gradient(-r);
+        for (int a = 0; a < 3; ++a) EXPECT_EQ(gm(a), -g(a));
+    });
+}
+
 TEST(Kernels, GradientWithAGivenDistanceIsTheSameBitForBitAndUsesThatDistance) {
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(-2.2e-3, 2.2e-3);
+    forRandomOffsets(11, [](const Kernel& w, const Vector3& r) {
+        const Vector3 g = w.gradient(r), given = w.gradient(r, r.norm());
+        for (int a = 0; a < 3; ++a) EXPECT_EQ(given(a), g(a));
+    });
     for (KernelType t : kTypes) {
-        const Kernel w(t, 1.2e-3);
-        for (int i = 0; i < 1000; ++i) {
-            const Vector3 r(u(rng), u(rng), u(rng));
-            const Vector3 g = w.gradient(r), given = w.gradient(r, r.norm());
-            for (int a = 0; a < 3; ++a) EXPECT_EQ(given(a), g(a));
-        }
         // the distance given sets the magnitude: beyond the support, zero
+        const Kernel w(t, 1.2e-3);
         EXPECT_EQ(w.gradient(Vector3(1e-4, 0, 0), 2.5e-3).norm(), 0.0);
         EXPECT_GT(w.gradient(Vector3(1e-4, 0, 0), 1e-4).norm(), 0.0);
     }
