@@ -29,6 +29,9 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
+- ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on one
+  strength field (the 0.6 s case takes some two hours of one thread): count and mean
+  spacing within 10 %;
 - ``spacing-h16``: the 16 mm bar at dx = 2 and 1.4 mm: the crack count and the mean spacing
   differ by at most 15 %;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
@@ -145,6 +148,7 @@ def trends(quick: bool) -> dict:
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
         "spacing-h16": ["bar-h16", "bar-h16-dx1.4"],
+        "rate-h16": ["bar-h16-dx1.4", "bar-h16-dx1.4-ramp0.6"],
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -277,7 +281,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"; clods {clods} (each >= {MIN_CLODS}), junctions of degree 3 {_fmt(y, 2)} "
                 f"(each >= {MIN_DEGREE3_FRACTION:g})"
             )
-    elif name in ("rate", "rate-slower", "rate-slowest", "damping-lower", "damping-higher"):
+    elif name in ("rate", "rate-slower", "rate-slowest", "rate-h16", "damping-lower", "damping-higher"):
         half = len(needed) // 2
         fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
         if name.startswith("damping"):
@@ -295,7 +299,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
         ds, oks = _within(mean_s[1], mean_s[0], RATE_TOLERANCE)
         ok = okn and oks
         what = (
-            f"{change}, {half} strength fields: counts "
+            f"{change}, {half} strength field{'s' if half > 1 else ''}: counts "
             f"{n[0]} -> {n[1]}, mean {_fmt(mean_n[:1], 2)} -> {_fmt(mean_n[1:], 2)} ({_pct(dn)}); "
             f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
             f"tolerance {RATE_TOLERANCE:.0%}"

@@ -178,3 +178,15 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings():
         }
         v = validate.check("spacing-h16", rows(spec), ["coarse", "fine"])
         assert v["passed"] is passed and "count 5 -> 5" in v["what"], v
+
+
+def test_the_16_mm_rate_pair_is_one_strength_field_at_dx_1_4():
+    assert validate.trends(False)["rate-h16"] == ["bar-h16-dx1.4", "bar-h16-dx1.4-ramp0.6"]
+    opts = {"thickness": 16, "spacing": 1.4, "duration": 0.6}
+    assert validate.cases(False)["bar-h16-dx1.4-ramp0.6"] == ("bar", opts)
+    spec = {
+        "a": ("bar", 16, 5, {"spacing_mm": 30.0}),
+        "b": ("bar", 16, 6, {"spacing_mm": 30.0, "duration": 0.6}),
+    }
+    v = validate.check("rate-h16", rows(spec), ["a", "b"])
+    assert v["passed"] is False and "1 strength field:" in v["what"] and "(20.0 %)" in v["what"], v
