@@ -273,17 +273,22 @@ bool SphPairLog::destroyedSince(unsigned long since, std::vector<const void*>& o
 bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
                                              const State& st2, const Vector3r& shift2, const bool& force,
                                              const shared_ptr<Interaction>& I) {
-    const FracturingSphState* f1 = sphState(st1);
-    const FracturingSphState* f2 = sphState(st2);
-    // Two virtual particles: SphStressEngine keeps their pairs itself (they do not move).
-    if (!I->isReal() && !force && f1 && f2 && f1->isBoundary && f2->isBoundary) return false;
+    // SphStressEngine set this pair's geometry at the last step and sets it again at this
+    // one, from this step's positions (removing the pair if it left the support).
+    if (!force && I->isReal() && static_cast<const SphGeom&>(*I->geom).leftToEngine(scene->iter)) return true;
     const auto& p1 = static_cast<const SphParticle&>(*s1);
     const auto& p2 = static_cast<const SphParticle&>(*s2);
     const Vector3r rij = st1.pos - (st2.pos + shift2);
     const Real distance = rij.norm();
     const Real support = p1.smoothingLength + p2.smoothingLength; // 2 x the pair's mean h
+    // a candidate beyond the support (in the bars over a third of the collider's): nothing more to read
+    if (!I->isReal() && !force && distance >= support) return false;
+    const FracturingSphState* f1 = sphState(st1);
+    const FracturingSphState* f2 = sphState(st2);
+    // Two virtual particles: SphStressEngine keeps their pairs itself (they do not move).
+    if (!I->isReal() && !force && f1 && f2 && f1->isBoundary && f2->isBoundary) return false;
     const bool severed = (f1 && f1->isSevered(I->id2)) || (f2 && f2->isSevered(I->id1));
-    if (!I->isReal() && !force && (distance >= support || severed)) return false;
+    if (!I->isReal() && !force && severed) return false;
     if (!I->geom) I->geom = shared_ptr<IGeom>(new SphGeom);
     auto& g = static_cast<SphGeom&>(*I->geom);
     g.rij = rij;
@@ -324,6 +329,7 @@ void Ip2_FracturingSphMat_FracturingSphMat_SphPhys::go(const shared_ptr<Material
 // ---------------------------------------------------------------- Law2
 bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction*) {
     auto& g = static_cast<SphGeom&>(*geom);
+    if (g.leftToEngine(scene->iter)) return !g.erasePending; // left to SphStressEngine (Ig2)
     const auto& ph = static_cast<const SphPhys&>(*phys);
     if (g.severed || g.distance >= g.support) return false; // out of the kernel support, or cut: remove the pair
     const hmsph::Kernel kernel = ph.makeKernel();

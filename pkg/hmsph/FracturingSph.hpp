@@ -408,14 +408,21 @@ public:
     Vector3r kernelGradient = Vector3r::Zero(); // grad_1 W_12 [1/m^4] (Law2)
     Real support = 0;                           // kernel support radius 2h of the pair [m] (Ig2)
     bool severed = false;                       // the pair was cut by a full fracture (Ig2)
+    long engineIter = -1;                       // iteration at which SphStressEngine last set it (not saved)
+    bool erasePending = false;                  // SphStressEngine cut the pair: Law2 removes it next step
 
     SphGeom() {
         createIndex();
         ++SphPairLog::made();
     }
     ~SphGeom() override { SphPairLog::destroyed(this); }
-    HMSPH_CLASS(SphGeom, IGeom,
-                "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, updated every step.")
+    // SphStressEngine set the geometry at the iteration before `iter` (and sets it at `iter`).
+    bool leftToEngine(long iter) const { return engineIter >= 0 && engineIter == iter - 1; }
+    HMSPH_CLASS(
+        SphGeom, IGeom,
+        "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, current after every "
+        "step: set by Ig2 and Law2 when the pair is made, then by SphStressEngine from the positions of each step "
+        "(engineIter).")
     HMSPH_INDEXABLE(SphGeom, IGeom)
     template <class V>
     static void attributes(V& v) {
@@ -425,6 +432,12 @@ public:
         v(&SphGeom::kernelGradient, "kernelGradient", "Kernel gradient grad_1 W_12 [1/m^4].", hmsph::reg::ReadOnly);
         v(&SphGeom::support, "support", "Kernel support radius 2h of the pair [m].", hmsph::reg::ReadOnly);
         v(&SphGeom::severed, "severed", "The pair was cut for good by a full fracture.", hmsph::reg::ReadOnly);
+        v(&SphGeom::engineIter, "engineIter",
+          "Iteration at which SphStressEngine last set rij, distance, support, kernelValue and kernelGradient from "
+          "the positions of that iteration (-1: never since the pair was made or the scene loaded). At the next "
+          "iteration Ig2_SphParticle_SphParticle_SphGeom and Law2_SphGeom_SphPhys_FracturingSph leave the pair to "
+          "SphStressEngine, which sets them again; without it they compute them themselves.",
+          hmsph::reg::ReadOnly | hmsph::reg::NoSave);
     }
 };
 
@@ -484,7 +497,9 @@ public:
         Ig2_SphParticle_SphParticle_SphGeom, IGeomFunctor,
         "Creates and updates the SphGeom of two SphParticles within each other's kernel support (2h); pairs cut by a "
         "full fracture are never created again. Two virtual particles (FracturingSphState.isBoundary) are never made "
-        "an interaction (unless forced): they do not move, and SphStressEngine finds and keeps their pairs itself.")
+        "an interaction (unless forced): they do not move, and SphStressEngine finds and keeps their pairs itself. A "
+        "pair whose geometry SphStressEngine set at the last iteration (SphGeom.engineIter) is left to it: "
+        "SphStressEngine computes it from this iteration's positions and removes the pair if it left the support.")
     template <class V>
     static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "SphParticle"; }
@@ -517,7 +532,8 @@ public:
         "(stress terms in the corrected form, Monaghan artificial viscosity, artificial stress; pairForce) needs the "
         "stresses of this step, so SphStressEngine computes it after its stress update, stores it in SphPhys.force "
         "and applies F to particle 1 and -F to particle 2. Removes the pair when it leaves the kernel support or was "
-        "cut by a fracture.")
+        "cut by a fracture. A pair whose geometry SphStressEngine set at the last iteration (SphGeom.engineIter) is "
+        "left to it: only a pair it cut is removed here.")
     template <class V>
     static void attributes(V&) {}
     std::string get2DFunctorType1() const override { return "SphGeom"; }
@@ -536,14 +552,16 @@ public:
     // non-affine stretch rate, from the states' velocity gradients (of this step).
     // A side is a FracturingSphState or anything with the same members read here (rho,
     // mass, stress, artificialStress, velGrad, maxDamage, isBoundary): SphStressEngine
-    // passes a contiguous copy of them.
-    template <class Side>
-    static Vector3r pairForce(const SphGeom& g, SphPhys& ph, const Side& s1, const Side& s2, const Vector3r& v12,
+    // passes a contiguous copy of them. The geometry g is an SphGeom or anything with its
+    // members rij, distance, kernelValue and kernelGradient: SphStressEngine passes its own
+    // copy of the pair's, which it also writes to the SphGeom.
+    template <class Geometry, class Side>
+    static Vector3r pairForce(const Geometry& g, SphPhys& ph, const Side& s1, const Side& s2, const Vector3r& v12,
                               const Vector3r& g12, const Vector3r& g21, Real dt);
 };
 
-template <class Side>
-Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const SphGeom& g, SphPhys& ph, const Side& s1, const Side& s2,
+template <class Geometry, class Side>
+Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const Geometry& g, SphPhys& ph, const Side& s1, const Side& s2,
                                                        const Vector3r& v12, const Vector3r& g12, const Vector3r& g21,
                                                        Real dt) {
     if (!(s1.rho > 0) || !(s2.rho > 0)) return Vector3r::Zero(); // SphStressEngine reports such bodies

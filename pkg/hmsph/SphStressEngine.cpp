@@ -54,7 +54,10 @@ void SphStressEngine::collectParticles() {
                               static_cast<FracturingSphState*>(b->state.get()),
                               static_cast<const FracturingSphMat*>(b->material.get())});
     }
-    particlesChanged_ = particles_.size() != lastParticles_.size();
+    std::swap(smoothing_, lastSmoothing_);
+    smoothing_.resize(particles_.size());
+    for (size_t k = 0; k < particles_.size(); ++k) smoothing_[k] = particles_[k].shape->smoothingLength;
+    particlesChanged_ = particles_.size() != lastParticles_.size() || smoothing_ != lastSmoothing_;
     for (size_t k = 0; !particlesChanged_ && k < particles_.size(); ++k) {
         const Particle &a = particles_[k], &b = lastParticles_[k];
         particlesChanged_ = a.body != b.body || a.shape != b.shape || a.state != b.state || a.material != b.material;
@@ -89,11 +92,14 @@ void SphStressEngine::collectPairs(int threads) {
     const unsigned long made = SphPairLog::made().load();
     std::vector<const void*> destroyed;
     const bool logged = SphPairLog::destroyedSince(destructions_, destroyed, destructions_);
-    const bool keep = keepPairs && !particlesChanged_ && !moved && !chunks_.empty() && made == pairsMade_ && logged &&
-                      dropCutPairs(destroyed);
+    const bool keep = keepPairs && !particlesChanged_ && !moved && !severedChanged_ && !mustCollect_ &&
+                      !chunks_.empty() && made == pairsMade_ && logged && dropCutPairs(destroyed);
     cutPairs_.clear();
+    leaving_.clear();
+    mustCollect_ = false;
     if (keep) {
         refreshPairs(threads);
+        eraseLeaving();
         return;
     }
     pairsMade_ = made;
@@ -102,31 +108,47 @@ void SphStressEngine::collectPairs(int threads) {
     // One pass over the interactions (scattered in memory) copies what the rows need into
     // contiguous lists, one per contiguous chunk of the interaction list and thread; taken
     // in chunk order they are the pairs in the list's order, whatever the number of threads.
+    // The geometry of each pair at this step's positions is computed here (Ig2 and Law2
+    // left it to this engine where it set it at the last step); pairs out of the support or
+    // cut go to leaving_ if InteractionLoop did not remove them.
     const long nIntrs = intrs.size();
     const int chunks = std::max(1, std::min<int>(threads, int(nIntrs / 10000) + 1));
     chunks_.resize(chunks);
     std::vector<long> wrongGeom(chunks, -1);
+    std::vector<std::vector<std::pair<int, int>>> leaving(chunks);
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
     for (int t = 0; t < chunks; ++t) {
         const long first = nIntrs * t / chunks, last = nIntrs * (t + 1) / chunks;
         auto& out = chunks_[t];
         out.clear();
         for (long i = first; i < last; ++i) {
-            const Interaction& I = *intrs[i];
+            Interaction& I = *intrs[i];
             if (!I.isReal()) continue;
-            const IGeom& geom = *I.geom;
+            IGeom& geom = *I.geom;
             if (geom.getClassIndex() != geomIndex) {
                 wrongGeom[t] = i;
                 break;
             }
-            const auto& g = static_cast<const SphGeom&>(geom);
-            if (g.severed || g.distance >= g.support) continue;
+            auto& g = static_cast<SphGeom&>(geom);
             const int k1 = particleOf_[I.id1], k2 = particleOf_[I.id2];
             if (k1 < 0 || k2 < 0) continue;
             if (particles_[k1].state->isBoundary && particles_[k2].state->isBoundary) continue; // virtualPairs_
-            out.push_back({k1, k2, g.kernelGradient, &static_cast<SphPhys&>(*I.phys), &g});
+            const bool left = g.leftToEngine(scene->iter);
+            if (g.severed || (!left && g.distance >= g.support)) continue; // Law2 removed it
+            auto& ph = static_cast<SphPhys&>(*I.phys);
+            Pair p{k1, k2, Vector3r::Zero(), &ph, &g, ph.smoothingLength, 0, 0, ph.kernel};
+            const bool cut =
+                particles_[k1].state->isSevered(I.id2) || particles_[k2].state->isSevered(I.id1) || g.erasePending;
+            if (cut || !pairGeometry(p)) {
+                if (left) leaving[t].push_back({I.id1, I.id2});
+                continue;
+            }
+            out.push_back(p);
         }
+        out.shrink_to_fit(); // kept for many steps: no slack
     }
+    for (const auto& l : leaving) leaving_.insert(leaving_.end(), l.begin(), l.end());
+    eraseLeaving();
     for (long i : wrongGeom) {
         if (i < 0) continue;
         const Interaction& I = *intrs[i];
@@ -153,7 +175,7 @@ void SphStressEngine::collectPairs(int threads) {
     }
     neighbours_.resize(2 * nPairs);
     if (same) {
-        refreshPairs(threads);
+        fillRows(threads);
         return;
     }
     rowStart_.assign(n + 1, 0);
@@ -253,20 +275,84 @@ void SphStressEngine::dropEntry(long entry, int row) {
     }
 }
 
-// The same pairs as at the last step: their kernel gradients (Law2 of this step) into the
-// rows, through the slots of their entries.
+// The kept list: each pair's geometry at this step's positions (Ig2 and Law2 left it to
+// this engine), written into the rows in the same pass through the slots of their
+// entries; the pairs that left the support are then dropped from the list and its rows
+// (and go to leaving_).
 void SphStressEngine::refreshPairs(int threads) {
     const int lists = chunks_.size();
-#pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
-    for (int t = 0; t < lists; ++t) {
-        const long* slot = slots_.data() + 2 * chunkOffset_[t];
-        for (size_t q = 0; q < chunks_[t].size(); ++q) {
-            Pair& p = chunks_[t][q];
-            if (p.k1 < 0) continue; // dropped
-            if (p.geom) p.gradient = p.geom->kernelGradient;
-            neighbours_[slot[2 * q]] = {p.k2, p.gradient};
-            neighbours_[slot[2 * q + 1]] = {p.k1, -p.gradient};
+    std::vector<std::vector<long>> left(lists); // pair indices in the list
+    forEachPair(threads, [&](int t, long i, Pair& p, const long* slots) {
+        if (p.phys && !pairGeometry(p)) { // two virtual particles are fixed: their gradient stays
+            left[t].push_back(i);
+            return;
         }
+        fillEntries(p, slots);
+    });
+    // the pairs that left: out of the list and their rows (the later entries, filled
+    // above, move up by one)
+    for (int t = 0; t < lists; ++t) {
+        for (long i : left[t]) {
+            Pair& p = chunks_[t][i - chunkOffset_[t]];
+            dropEntry(slots_[2 * i], p.k1);
+            dropEntry(slots_[2 * i + 1], p.k2);
+            leaving_.push_back({particles_[p.k1].body->id, particles_[p.k2].body->id});
+            p = Pair{-1, -1, Vector3r::Zero()};
+            rowsCompact_ = false;
+        }
+    }
+}
+
+// The rows of the listed pairs (the same as at the last step, less those dropped), filled
+// with this step's kernel gradients through the slots of their entries.
+void SphStressEngine::fillRows(int threads) {
+    forEachPair(threads, [&](int, long, Pair& p, const long* slots) { fillEntries(p, slots); });
+}
+
+bool SphStressEngine::pairGeometry(Pair& p) const {
+    const Vector3r rij = pairVector(p);
+    p.distance = rij.norm();
+    if (p.distance >= smoothing_[p.k1] + smoothing_[p.k2]) return false; // the support, as Ig2
+    const hmsph::Kernel kernel(static_cast<hmsph::KernelType>(p.kernelType), p.smoothingLength);
+    p.kernelValue = kernel.value(p.distance);
+    p.gradient = kernel.gradient(rij, p.distance);
+    return true;
+}
+
+void SphStressEngine::writeGeometry(const Pair& p) const {
+    if (!geometryInEngine) return; // Ig2 and Law2 set the same values, and do so again at the next step
+    SphGeom& g = *p.geom;
+    g.rij = pairVector(p);
+    g.distance = p.distance;
+    g.support = smoothing_[p.k1] + smoothing_[p.k2];
+    g.kernelValue = p.kernelValue;
+    g.kernelGradient = p.gradient;
+    g.engineIter = scene->iter;
+}
+
+// Resets the interactions of leaving_ (as InteractionContainer::requestErase does), and
+// takes their SphGeoms and SphPhys out of the pair log's account: if the log holds other
+// destructions, the list is collected again at the next step.
+void SphStressEngine::eraseLeaving() {
+    if (leaving_.empty()) return;
+    for (const auto& ids : leaving_) scene->interactions->requestErase(ids.first, ids.second);
+    std::vector<const void*> destroyed;
+    if (!SphPairLog::destroyedSince(destructions_, destroyed, destructions_) || destroyed.size() != 2 * leaving_.size())
+        mustCollect_ = true;
+    leaving_.clear();
+}
+
+// The pairs cut in this step (cutPairs_) that are interactions: Law2 removes them at the
+// next step (SphGeom.erasePending), without Ig2 reading the states' severed lists.
+void SphStressEngine::markCutPairs() {
+    for (const auto& c : cutPairs_) {
+        const auto first = neighbours_.begin() + rowStart_[c.first], last = neighbours_.begin() + rowEnd_[c.first];
+        const auto at = std::lower_bound(first, last, Neighbour{c.second, Vector3r::Zero()});
+        if (at == last || at->k != c.second) continue;
+        const long i = entryPair_[at - neighbours_.begin()] / 2;
+        const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
+        const Pair& p = chunks_[t][i - chunkOffset_[t]];
+        if (p.geom) p.geom->erasePending = true;
     }
 }
 
@@ -414,11 +500,12 @@ void SphStressEngine::action() {
     nParticles = particles_.size();
     if (particles_.empty()) return;
     const int threads = ompThreads > 0 ? std::min(ompThreads, omp_get_max_threads()) : omp_get_max_threads();
-    collectPairs(threads);
     copyKinematics(threads);
+    collectPairs(threads);
     velocityGradients(threads);
     StepCounts counts = updateParticles(threads);
     counts.severed += fractureParticles();
+    markCutPairs();
     pairForces(threads);
     if (colorBy != "damage" && colorBy != "none") colourByField(threads);
     nCracked = counts.cracked;
@@ -435,9 +522,11 @@ void SphStressEngine::action() {
 void SphStressEngine::copyKinematics(int threads) {
     const long n = particles_.size();
     kinematics_.resize(n);
+    severedCount_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
+        severedCount_[k] = s.severed.size();
         kinematics_[k] = {s.pos, s.vel, s.mass / (s.rho > 0 ? s.rho : particles_[k].material->density), s.maxDamage > 0,
                           s.isBoundary};
         // A virtual particle of a rigid, rough wall moves in the sums as the image of the
@@ -452,6 +541,7 @@ void SphStressEngine::copyKinematics(int threads) {
                 s.smoothMirror() ? Vector3r(s.vel + s.mirrorReflection * (vm - s.vel)) : Vector3r(2 * s.vel - vm);
         }
     }
+    severedChanged_ = severedCount_ != severedLeft_;
 }
 
 // Velocity gradient and kernel correction of every particle. Reads the neighbours'
@@ -716,43 +806,40 @@ void SphStressEngine::updateArtificialStress(const Particle& p) const {
 // row, in neighbour order, and added to Scene::forces once, so that the result does not
 // depend on the number of threads. Pairs cut in this step carry no force.
 void SphStressEngine::pairForces(int threads) {
-    const int lists = chunks_.size(); // the chunks of the interactions, then the virtual pairs
     const Real dt = scene->dt;
     rowForces_.resize(neighbours_.size());
     const long n = particles_.size();
     sides_.resize(n);
+    severedLeft_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
         sides_[k] = {s.stress, s.artificialStress, s.velGrad,    s.correction,      s.mass,
                      s.rho,    s.maxDamage,        s.isBoundary, !s.severed.empty()};
+        severedLeft_[k] = s.severed.size();
     }
-#pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
-    for (int t = 0; t < lists; ++t) {
-        const long* slot = slots_.data() + 2 * chunkOffset_[t];
-        for (size_t q = 0; q < chunks_[t].size(); ++q) {
-            const Pair& p = chunks_[t][q];
-            if (p.k1 < 0) continue; // dropped
-            if (!p.phys) {          // two virtual particles: no force
-                rowForces_[slot[2 * q]] = rowForces_[slot[2 * q + 1]] = Vector3r::Zero();
-                continue;
-            }
-            const ForceSide& s1 = sides_[p.k1];
-            const ForceSide& s2 = sides_[p.k2];
-            const bool cut = (s1.anySevered && particles_[p.k1].state->isSevered(particles_[p.k2].body->id)) ||
-                             (s2.anySevered && particles_[p.k2].state->isSevered(particles_[p.k1].body->id));
-            Vector3r f = Vector3r::Zero();
-            if (!cut) {
-                const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
-                f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
-                    *p.geom, *p.phys, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel,
-                    gradientWeight(p.k1, p.gradient, d), gradientWeight(p.k2, -p.gradient, -d), dt);
-            }
-            p.phys->force = f;
-            rowForces_[slot[2 * q]] = f;
-            rowForces_[slot[2 * q + 1]] = -f;
+    forEachPair(threads, [&](int, long, Pair& p, const long* slots) {
+        if (!p.phys) { // two virtual particles: no force
+            rowForces_[slots[0]] = rowForces_[slots[1]] = Vector3r::Zero();
+            return;
         }
-    }
+        const ForceSide& s1 = sides_[p.k1];
+        const ForceSide& s2 = sides_[p.k2];
+        const bool cut = (s1.anySevered && particles_[p.k1].state->isSevered(particles_[p.k2].body->id)) ||
+                         (s2.anySevered && particles_[p.k2].state->isSevered(particles_[p.k1].body->id));
+        Vector3r f = Vector3r::Zero();
+        if (!cut) {
+            const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
+            const PairGeometry g{pairVector(p), p.distance, p.kernelValue, p.gradient};
+            f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
+                g, *p.phys, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel, gradientWeight(p.k1, p.gradient, d),
+                gradientWeight(p.k2, -p.gradient, -d), dt);
+        }
+        p.phys->force = f;
+        writeGeometry(p); // in the same pass as its SphPhys
+        rowForces_[slots[0]] = f;
+        rowForces_[slots[1]] = -f;
+    });
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();

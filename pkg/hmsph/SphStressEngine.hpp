@@ -16,6 +16,7 @@ public:
     Real colorMin = 0, colorMax = 0; // range of the coloured field; equal: the range of this step
     Real maxSpeed = 0;               // stop above this particle speed [m/s]; 0: 10 x the largest p-wave speed
     bool keepPairs = true;           // keep the pair list from step to step (False: collect it every step)
+    bool geometryInEngine = true;    // compute the pairs' geometry here (False: leave it to Ig2 and Law2)
     long nPairCollections = 0;       // steps that collected the pair list from the interactions
     // statistics of the last step (read-only)
     long nParticles = 0, nCracked = 0, nActiveCracks = 0, nFullyFractured = 0;
@@ -24,8 +25,9 @@ public:
 
     HMSPH_CLASS(
         SphStressEngine, GlobalEngine,
-        "Advances every SPH particle (SphParticle + FracturingSphMat + FracturingSphState) by one step: velocity "
-        "gradient from its SphGeom pairs (Bonet-Lok corrected if the material says so), density (continuity), "
+        "Advances every SPH particle (SphParticle + FracturingSphMat + FracturingSphState) by one step: the geometry "
+        "of its SphGeom pairs at this step's positions (geometryInEngine), velocity gradient from them (Bonet-Lok "
+        "corrected if the material says so), density (continuity), "
         "Jaumann stress update with the embedded crack (initiation, growth, full fracture, which cuts the pairs "
         "across the crack for good), shrinkage eigenstrain, artificial stress; virtual particles take the stress of "
         "the real particle they mirror (FracturingSphState.mirror). Then the pair forces from these stresses "
@@ -50,8 +52,15 @@ public:
           "Speed above which the run is stopped as unstable [m/s]; 0: 10 x the largest p-wave speed of the materials.");
         v(&SphStressEngine::keepPairs, "keepPairs",
           "Keep the list of pairs from step to step while no SPH pair is made, dropping from it the pairs that full "
-          "fractures cut, instead of collecting it from the interactions every step (False). The results are the "
-          "same bit for bit; False is slower where pairs are cut, and is there to check that.");
+          "fractures cut and those that leave the support, instead of collecting it from the interactions every step "
+          "(False). The results are the same bit for bit; False is slower where pairs are cut, and is there to "
+          "check that.");
+        v(&SphStressEngine::geometryInEngine, "geometryInEngine",
+          "Compute each pair's geometry (pair vector, distance, kernel value and gradient) here, from this step's "
+          "positions and in the pair list's contiguous arrays, write it to its SphGeom, and remove the pairs that left "
+          "the support; Ig2 and Law2 then skip the pairs at the next step (SphGeom.engineIter). False: Ig2 and Law2 "
+          "compute it at every step, as for a pair just made, and the SphGeoms hold their values. The results are the "
+          "same bit for bit; False is slower, and is there to check that.");
         using hmsph::reg::NoSave;
         using hmsph::reg::ReadOnly;
         v(&SphStressEngine::nPairCollections, "nPairCollections",
@@ -95,12 +104,42 @@ private:
         Vector3r gradient; // grad_i W_ij, as seen from the row's particle
         bool operator<(const Neighbour& o) const { return k < o.k; }
     };
+    // A pair: its constants, copied when the list is collected, and its geometry at this
+    // step's positions, computed here (pairGeometry) and written to its SphGeom for the user.
     struct Pair {
         int k1, k2; // k1 < 0: a pair dropped from the kept list (cut), no longer in the rows
         Vector3r gradient;
-        SphPhys* phys;
-        const SphGeom* geom;
+        SphPhys* phys = nullptr;  // null for two virtual particles (no interaction)
+        SphGeom* geom = nullptr;  // null for two virtual particles
+        Real smoothingLength = 0; // the pair kernel's h (SphPhys)
+        Real distance = 0;        // |x_1 - x_2|
+        Real kernelValue = 0;     // W(distance)
+        int kernelType = 0;       // hmsph::KernelType (SphPhys)
     };
+    // What pairForce reads of a pair's geometry (an SphGeom's members of the same names).
+    struct PairGeometry {
+        Vector3r rij;
+        Real distance, kernelValue;
+        Vector3r kernelGradient;
+    };
+    // The pair's geometry at this step's positions, as Ig2 and Law2 compute it (the same
+    // bits): false, and nothing set but the distance, if it is out of the support.
+    bool pairGeometry(Pair& p) const;
+    void writeGeometry(const Pair& p) const; // to its SphGeom, stamped with this iteration
+    Vector3r pairVector(const Pair& p) const {
+        return kinematics_[p.k1].pos - (kinematics_[p.k2].pos + Vector3r::Zero()); // as Ig2 (shift2 = 0)
+    }
+    // Interactions whose pair left the support at this step, or was cut from Python: reset
+    // (as Law2 would have at the next step's InteractionLoop, before the pair list).
+    std::vector<std::pair<int, int>> leaving_; // their body ids
+    void eraseLeaving();
+    bool mustCollect_ = true; // the pair log holds destructions that are not the engine's own
+    // Each particle's smoothing length and length of its severed list at the start of
+    // this step, and the severed lists' lengths left by the last step: a list changed in
+    // between (from Python) makes the pair list be collected again.
+    std::vector<Real> smoothing_, lastSmoothing_;
+    std::vector<long> severedCount_, severedLeft_;
+    bool severedChanged_ = true;
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
     std::vector<long> rowStart_, rowEnd_;
     std::vector<Neighbour> neighbours_;
@@ -154,11 +193,34 @@ private:
     std::vector<std::pair<int, int>> cutPairs_; // (k1, k2) cut by the full fractures since
     std::vector<Pair> uncutVirtualPairs_;
     void refreshPairs(int threads);
+    void fillRows(int threads);
+    // Calls f(t, i, pair, slots) for every pair of the list that is not dropped: t its
+    // chunk, i its index in the list, slots those of its entries in the rows of k1 and k2.
+    // The chunks run in parallel.
+    template <class F>
+    void forEachPair(int threads, F&& f) {
+        const int lists = chunks_.size();
+#pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
+        for (int t = 0; t < lists; ++t) {
+            const long* slot = slots_.data() + 2 * chunkOffset_[t];
+            for (size_t q = 0; q < chunks_[t].size(); ++q) {
+                Pair& p = chunks_[t][q];
+                if (p.k1 >= 0) f(t, chunkOffset_[t] + long(q), p, slot + 2 * q);
+            }
+        }
+    }
+    void fillEntries(const Pair& p, const long* slots) {
+        neighbours_[slots[0]] = {p.k2, p.gradient};
+        neighbours_[slots[1]] = {p.k1, -p.gradient};
+    }
+    void markCutPairs();
     bool dropCutPairs(std::vector<const void*>& destroyed);
     void dropEntry(long entry, int row);
     // Threads of the loops over the chunks of the pair list: one per chunk of the
     // interactions (the last list, the virtual pairs, goes to one of them).
-    int chunkThreads(int threads) const { return std::max(1, std::min(threads, int(chunks_.size()) - 1)); }
+    int chunkThreads(int threads) const {
+        return std::max(1, std::min(threads, int(chunks_.size()) - 1));
+    }
     std::vector<VirtualParticle> virtualParticles_; // the virtual particles the list was found for
     std::vector<Pair> virtualPairs_;                // all their pairs, cut ones included
     bool virtualParticlesMoved() const;

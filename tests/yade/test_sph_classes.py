@@ -258,6 +258,68 @@ def test_keeping_the_pair_list_through_cuts_gives_the_run_that_collects_it_every
     assert after_cut >= 10 and kept_after_cut >= 0.8 * after_cut, (after_cut, kept_after_cut, c_kept)
 
 
+def _pair_geometries():
+    """{(id1, id2): (rij, distance, support, kernelValue, kernelGradient)} of the real interactions."""
+    out = {}
+    for i in O.interactions:
+        if i.isReal:
+            g = i.geom
+            geometry = (tuple(g.rij), g.distance, g.support, g.kernelValue, tuple(g.kernelGradient))
+            out[(i.id1, i.id2)] = geometry
+    return out
+
+
+def _flying_apart(in_engine):
+    """A block of soft particles flying apart, then drawn together again (damped): its pairs
+    leave the support one after the other, and some are made again."""
+    O.reset()
+    mat = hs.material(young=1e3, tensileStrength=1e12, cohesion=1e12)
+    ids = block(4, 4, 4, 0.002, mat)
+    O.engines = hs.engines(damping=0.5)
+    for e in O.engines:
+        if isinstance(e, w.SphTimeStepper):
+            e.dead = True
+    O.dt = 1e-4
+    stress_engine().geometryInEngine = in_engine
+    for b in ids.values():
+        x = np.array(O.bodies[b].state.pos) - 0.004
+        O.bodies[b].state.vel = tuple(200.0 * x)  # 0.4 m/s between neighbours, outwards
+    counts = []
+    for _ in range(150):
+        O.step()
+        counts.append(sum(1 for i in O.interactions if i.isReal))
+    return counts, snapshot(), _pair_geometries()
+
+
+def test_the_engine_computes_the_pair_geometry_as_ig2_and_law2_and_gives_the_same_run():
+    # SphStressEngine computes each pair's geometry from the step's positions and removes
+    # the pairs that left the support; Ig2 and Law2 then skip the pairs. With
+    # geometryInEngine False they compute it at every step: the same run, bit for bit, with
+    # the same interactions and the same values in every SphGeom.
+    results = []
+    for in_engine in (False, True):
+        O.reset()
+        shrinking_bar(threads=2)
+        e = stress_engine()
+        e.geometryInEngine = in_engine
+        O.run(400, True)
+        results.append((snapshot(), _pair_geometries(), e.nSevered))
+        stamps = {i.geom.engineIter for i in O.interactions if i.isReal}
+        assert stamps == ({O.iter - 1} if in_engine else {-1}), stamps
+    (ig2, geom_ig2, cut_ig2), (engine, geom_engine, cut_engine) = results
+    for key in ("pos", "vel", "stress", "crack"):
+        assert np.array_equal(engine[key], ig2[key]), (key, relative_difference(engine[key], ig2[key]))
+    assert cut_engine == cut_ig2 > 100  # pairs were cut, the same ones
+    assert geom_engine == geom_ig2 and len(geom_engine) > 1000
+    # pairs leaving the support are removed at the same steps, and the run is the same
+    (c_ig2, s_ig2, g_ig2), (c_engine, s_engine, g_engine) = (_flying_apart(False), _flying_apart(True))
+    assert c_engine == c_ig2, (c_ig2[::10], c_engine[::10])
+    assert min(c_engine) < 0.6 * c_engine[0] and c_engine[-1] > 1.2 * min(c_engine), c_engine[::10]
+    for key in ("pos", "vel", "stress"):
+        assert np.array_equal(s_engine[key], s_ig2[key]), key
+    assert g_engine == g_ig2
+
+
 @pytest.mark.parametrize("suffix", [".xml", ".xml.bz2", ".bin"])
 def test_every_class_survives_save_and_load(tmp_path, suffix):
     mat = hs.material(tensileStrength=900.0, kernel="WendlandC2", label="clay")
@@ -289,6 +351,8 @@ def test_every_class_survives_save_and_load(tmp_path, suffix):
         assert str(b.shape.dict()) == str(shape)
         assert str(b.state.dict()) == str(state)
     again = O.interactions[intr.id1, intr.id2]
+    assert geom["engineIter"] == 2 and again.geom.engineIter == -1  # not saved: Ig2 computes the next step's
+    geom["engineIter"] = -1
     assert str(again.geom.dict()) == str(geom) and str(again.phys.dict()) == str(phys)
     assert [type(e).__name__ for e in O.engines][3:6] == [
         "SphStressEngine",
