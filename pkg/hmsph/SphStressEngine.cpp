@@ -78,14 +78,16 @@ void SphStressEngine::collectPairs(int threads) {
     static const int geomIndex = SphGeom().getClassIndex();
     const auto& intrs = scene->interactions->linIntrs;
     const long n = particles_.size();
-    // The pairs of two virtual particles, less those cut by a fracture.
+    // The pairs of two virtual particles, less those cut by a fracture: counted again when
+    // a virtual particle moved or the virtual particles' lists of cut pairs changed.
     const bool moved = virtualParticlesMoved();
     if (moved) findVirtualPairs();
-    uncutVirtualPairs_.clear();
-    for (const Pair& p : virtualPairs_) {
-        if (!particles_[p.k1].state->isSevered(particles_[p.k2].body->id) &&
-            !particles_[p.k2].state->isSevered(particles_[p.k1].body->id))
-            uncutVirtualPairs_.push_back(p);
+    long virtualSevered = 0;
+    for (long k = 0; k < n; ++k) virtualSevered += kinematics_[k].boundary ? severedCount_[k] : 0;
+    if (moved || virtualSevered != virtualSevered_ || uncutVirtual_ < 0) {
+        uncutVirtual_ =
+            std::count_if(virtualPairs_.begin(), virtualPairs_.end(), [&](const Pair& p) { return uncut(p); });
+        virtualSevered_ = virtualSevered;
     }
     // The kept list, less the pairs cut since, if no pair was made and the pairs destroyed
     // are those (most steps: none was).
@@ -103,7 +105,7 @@ void SphStressEngine::collectPairs(int threads) {
         return;
     }
     pairsMade_ = made;
-    virtualLive_ = uncutVirtualPairs_.size();
+    virtualLive_ = uncutVirtual_;
     ++nPairCollections;
     // One pass over the interactions (scattered in memory) copies what the rows need into
     // contiguous lists, one per contiguous chunk of the interaction list and thread; taken
@@ -158,7 +160,10 @@ void SphStressEngine::collectPairs(int threads) {
     }
     // The pairs of two virtual particles as one more chunk.
     chunks_.resize(chunks + 1);
-    chunks_[chunks] = uncutVirtualPairs_;
+    chunks_[chunks].clear();
+    for (const Pair& p : virtualPairs_) {
+        if (uncut(p)) chunks_[chunks].push_back(p);
+    }
     const int lists = chunks + 1;
     chunkOffset_.assign(lists + 1, 0); // pair q of chunk t is pair chunkOffset_[t] + q of the list
     std::vector<long>& offset = chunkOffset_;
@@ -226,7 +231,7 @@ void SphStressEngine::collectPairs(int threads) {
 // give, in the same order. Returns false, changing only the order of `destroyed`, if not
 // (or if the virtual pairs that are not cut are not the listed ones less the dropped).
 bool SphStressEngine::dropCutPairs(std::vector<const void*>& destroyed) {
-    if (cutPairs_.empty() && destroyed.empty()) return long(uncutVirtualPairs_.size()) == virtualLive_;
+    if (cutPairs_.empty() && destroyed.empty()) return uncutVirtual_ == virtualLive_;
     std::vector<long> drop; // pair indices in the list
     drop.reserve(cutPairs_.size());
     for (const auto& c : cutPairs_) {
@@ -253,7 +258,7 @@ bool SphStressEngine::dropCutPairs(std::vector<const void*>& destroyed) {
         theirs += std::binary_search(destroyed.begin(), destroyed.end(), static_cast<const void*>(p.geom));
         theirs += std::binary_search(destroyed.begin(), destroyed.end(), static_cast<const void*>(p.phys));
     }
-    if (theirs != destroyed.size() || virtualLive_ - virtualDropped != long(uncutVirtualPairs_.size())) return false;
+    if (theirs != destroyed.size() || virtualLive_ - virtualDropped != uncutVirtual_) return false;
     for (long i : drop) {
         Pair& p = pairAt(i);
         dropEntry(slots_[2 * i], p.k1);

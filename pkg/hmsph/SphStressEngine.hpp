@@ -191,7 +191,12 @@ private:
     long virtualLive_ = 0;                      // the virtual pairs in the list (not dropped)
     bool rowsCompact_ = false;                  // no pair dropped since the rows were sorted
     std::vector<std::pair<int, int>> cutPairs_; // (k1, k2) cut by the full fractures since
-    std::vector<Pair> uncutVirtualPairs_;
+    long uncutVirtual_ = -1;                    // the virtual pairs not cut (-1: not counted yet)
+    long virtualSevered_ = 0;                   // the virtual particles' cut pairs when they were counted
+    bool uncut(const Pair& p) const {
+        return !particles_[p.k1].state->isSevered(particles_[p.k2].body->id) &&
+               !particles_[p.k2].state->isSevered(particles_[p.k1].body->id);
+    }
     void refreshPairs(int threads);
     void fillRows(int threads);
     // Calls f(t, i, pair, slots) for every pair of the list that is not dropped: t its
