@@ -147,7 +147,6 @@ void SphStressEngine::collectPairs(int threads) {
             }
             out.push_back(p);
         }
-        out.shrink_to_fit(); // kept for many steps: no slack
     }
     for (const auto& l : leaving) leaving_.insert(leaving_.end(), l.begin(), l.end());
     eraseLeaving();
@@ -235,17 +234,11 @@ bool SphStressEngine::dropCutPairs(std::vector<const void*>& destroyed) {
     std::vector<long> drop; // pair indices in the list
     drop.reserve(cutPairs_.size());
     for (const auto& c : cutPairs_) {
-        const auto first = neighbours_.begin() + rowStart_[c.first], last = neighbours_.begin() + rowEnd_[c.first];
-        const auto at = std::lower_bound(first, last, Neighbour{c.second, Vector3r::Zero()});
-        if (at == last || at->k != c.second) continue; // not listed: cut from its other end before, or no pair
-        drop.push_back(entryPair_[at - neighbours_.begin()] / 2);
+        const long i = listedPair(c.first, c.second);
+        if (i >= 0) drop.push_back(i); // else not listed: cut from its other end before, or no pair
     }
     std::sort(drop.begin(), drop.end());
     drop.erase(std::unique(drop.begin(), drop.end()), drop.end());
-    auto pairAt = [&](long i) -> Pair& {
-        const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
-        return chunks_[t][i - chunkOffset_[t]];
-    };
     std::sort(destroyed.begin(), destroyed.end());
     size_t theirs = 0;
     long virtualDropped = 0;
@@ -268,6 +261,17 @@ bool SphStressEngine::dropCutPairs(std::vector<const void*>& destroyed) {
     virtualLive_ -= virtualDropped;
     rowsCompact_ = false;
     return true;
+}
+
+long SphStressEngine::listedPair(int row, int k) const {
+    const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowEnd_[row];
+    const auto at = std::lower_bound(first, last, Neighbour{k, Vector3r::Zero()});
+    return at == last || at->k != k ? -1 : entryPair_[at - neighbours_.begin()] / 2;
+}
+
+SphStressEngine::Pair& SphStressEngine::pairAt(long i) {
+    const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
+    return chunks_[t][i - chunkOffset_[t]];
 }
 
 // Removes entry `entry` from row `row`: the entries after it move up by one.
@@ -351,13 +355,8 @@ void SphStressEngine::eraseLeaving() {
 // next step (SphGeom.erasePending), without Ig2 reading the states' severed lists.
 void SphStressEngine::markCutPairs() {
     for (const auto& c : cutPairs_) {
-        const auto first = neighbours_.begin() + rowStart_[c.first], last = neighbours_.begin() + rowEnd_[c.first];
-        const auto at = std::lower_bound(first, last, Neighbour{c.second, Vector3r::Zero()});
-        if (at == last || at->k != c.second) continue;
-        const long i = entryPair_[at - neighbours_.begin()] / 2;
-        const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
-        const Pair& p = chunks_[t][i - chunkOffset_[t]];
-        if (p.geom) p.geom->erasePending = true;
+        const long i = listedPair(c.first, c.second);
+        if (i >= 0 && pairAt(i).geom) pairAt(i).geom->erasePending = true;
     }
 }
 

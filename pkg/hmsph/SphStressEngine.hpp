@@ -221,6 +221,8 @@ private:
     void markCutPairs();
     bool dropCutPairs(std::vector<const void*>& destroyed);
     void dropEntry(long entry, int row);
+    long listedPair(int row, int k) const; // index in the list of the pair of particles row and k, or -1
+    Pair& pairAt(long i);                  // pair i of the list
     // Threads of the loops over the chunks of the pair list: one per chunk of the
     // interactions (the last list, the virtual pairs, goes to one of them).
     int chunkThreads(int threads) const {
