@@ -146,7 +146,8 @@ def test_sph_particle_with_wrong_material_or_state_stops_with_the_body_id():
     bid = O.bodies.append(bad)
     O.engines = hs.engines()
     with pytest.raises(RuntimeError, match=f"body #{bid} is an SphParticle but its material is FrictMat"):
-        O.run(2, True)
+        for _ in range(2):
+            O.step()  # in this thread: O.run's wait can miss an error of its first step
     O.reset()
     block(2, 2, 2, 0.002, mat)
     bad = hs.particle((0.01, 0.01, 0.01), 0.002, mat)
@@ -154,7 +155,8 @@ def test_sph_particle_with_wrong_material_or_state_stops_with_the_body_id():
     bid = O.bodies.append(bad)
     O.engines = hs.engines()
     with pytest.raises(RuntimeError, match=f"Body #{bid}"):
-        O.run(2, True)
+        for _ in range(2):
+            O.step()  # in this thread: O.run's wait can miss an error of its first step
 
 
 def test_nan_or_runaway_velocity_stops_the_run_naming_iteration_and_body():
@@ -165,7 +167,8 @@ def test_nan_or_runaway_velocity_stops_the_run_naming_iteration_and_body():
     victim = ids[(1, 1, 1)]
     O.bodies[victim].state.vel = (float("nan"), 0, 0)
     with pytest.raises(RuntimeError, match=r"at iteration \d+, body #\d+: .*not finite"):
-        O.run(5, True)
+        for _ in range(5):
+            O.step()  # in this thread: O.run's wait can miss an error of its first step
     O.reset()
     ids = block(3, 3, 3, 0.002, mat)
     O.engines = hs.engines()
@@ -174,7 +177,8 @@ def test_nan_or_runaway_velocity_stops_the_run_naming_iteration_and_body():
     with pytest.raises(
         RuntimeError, match=rf"at iteration \d+, body #{ids[(2, 2, 2)]}: its speed .* exceeds maxSpeed"
     ):
-        O.run(3, True)
+        for _ in range(3):
+            O.step()  # in this thread: O.run's wait can miss an error of its first step
 
 
 def shrinking_bar(threads=None):

@@ -237,7 +237,8 @@ def test_a_water_content_outside_the_table_or_a_flux_without_surface_stops_the_r
         damping=0.6, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.01), moisture=w.SphMoistureEngine()
     )
     with pytest.raises(RuntimeError, match="SphShrinkageEngine"):
-        O.run(1, True)
+        for _ in range(1):
+            O.step()  # in this thread: O.run's wait can miss an error of its first step
     assert not math.isnan(O.time)
 
 
