@@ -139,8 +139,7 @@ void SphStressEngine::collectPairs(int threads) {
             if (g.severed || (!left && g.distance >= g.support)) continue; // Law2 removed it
             auto& ph = static_cast<SphPhys&>(*I.phys);
             Pair p{k1, k2, Vector3r::Zero(), &ph, &g, ph.smoothingLength, 0, 0, ph.kernel};
-            const bool cut =
-                particles_[k1].state->isSevered(I.id2) || particles_[k2].state->isSevered(I.id1) || g.erasePending;
+            const bool cut = g.erasePending || !uncut(p);
             if (cut || !pairGeometry(p)) {
                 if (left) leaving[t].push_back({I.id1, I.id2});
                 continue;
@@ -829,8 +828,7 @@ void SphStressEngine::pairForces(int threads) {
         }
         const ForceSide& s1 = sides_[p.k1];
         const ForceSide& s2 = sides_[p.k2];
-        const bool cut = (s1.anySevered && particles_[p.k1].state->isSevered(particles_[p.k2].body->id)) ||
-                         (s2.anySevered && particles_[p.k2].state->isSevered(particles_[p.k1].body->id));
+        const bool cut = (s1.anySevered || s2.anySevered) && !uncut(p); // anySevered: without reading the states
         Vector3r f = Vector3r::Zero();
         if (!cut) {
             const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;

@@ -130,7 +130,7 @@ private:
         return kinematics_[p.k1].pos - (kinematics_[p.k2].pos + Vector3r::Zero()); // as Ig2 (shift2 = 0)
     }
     // Interactions whose pair left the support at this step, or was cut from Python: reset
-    // (as Law2 would have at the next step's InteractionLoop, before the pair list).
+    // here, as Law2 did in this step's InteractionLoop when Ig2 computed the geometry.
     std::vector<std::pair<int, int>> leaving_; // their body ids
     void eraseLeaving();
     bool mustCollect_ = true; // the pair log holds destructions that are not the engine's own
@@ -193,7 +193,7 @@ private:
     std::vector<std::pair<int, int>> cutPairs_; // (k1, k2) cut by the full fractures since
     long uncutVirtual_ = -1;                    // the virtual pairs not cut (-1: not counted yet)
     long virtualSevered_ = 0;                   // the virtual particles' cut pairs when they were counted
-    bool uncut(const Pair& p) const {
+    bool uncut(const Pair& p) const {           // neither particle's severed list holds the other
         return !particles_[p.k1].state->isSevered(particles_[p.k2].body->id) &&
                !particles_[p.k2].state->isSevered(particles_[p.k1].body->id);
     }
