@@ -112,6 +112,9 @@ def cases(quick: bool) -> dict:
     # the 16 mm bar at dx = 1.4 mm at two ramps (and a row of the spacing study)
     c["bar-h16-dx1.4"] = ("bar", {"thickness": 16, "spacing": 1.4})
     c["bar-h16-dx1.4-ramp0.6"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6})
+    # and on a second strength field
+    c["bar-h16-dx1.4-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
+    c["bar-h16-dx1.4-ramp0.6-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 2})
     # the base zone and the energy per crack area at two spacings, on a shorter bar
     c["bar-h8-L100"] = ("bar", {"thickness": 8, "length": 100})
     c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
