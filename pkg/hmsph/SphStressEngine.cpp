@@ -123,6 +123,7 @@ void SphStressEngine::collectPairs(int threads) {
         const long first = nIntrs * t / chunks, last = nIntrs * (t + 1) / chunks;
         auto& out = chunks_[t];
         out.clear();
+        hmsph::Kernel kernel(hmsph::KernelType::CubicSpline, 1);
         for (long i = first; i < last; ++i) {
             Interaction& I = *intrs[i];
             if (!I.isReal()) continue;
@@ -140,7 +141,7 @@ void SphStressEngine::collectPairs(int threads) {
             auto& ph = static_cast<SphPhys&>(*I.phys);
             Pair p{k1, k2, Vector3r::Zero(), &ph, &g, ph.smoothingLength, 0, 0, ph.kernel};
             const bool cut = g.erasePending || !uncut(p);
-            if (cut || !pairGeometry(p)) {
+            if (cut || !pairGeometry(p, kernel)) {
                 if (left) leaving[t].push_back({I.id1, I.id2});
                 continue;
             }
@@ -290,8 +291,9 @@ void SphStressEngine::dropEntry(long entry, int row) {
 void SphStressEngine::refreshPairs(int threads) {
     const int lists = chunks_.size();
     std::vector<std::vector<long>> left(lists); // pair indices in the list
+    std::vector<hmsph::Kernel> kernels(lists, hmsph::Kernel(hmsph::KernelType::CubicSpline, 1));
     forEachPair(threads, [&](int t, long i, Pair& p, const long* slots) {
-        if (p.phys && !pairGeometry(p)) { // two virtual particles are fixed: their gradient stays
+        if (p.phys && !pairGeometry(p, kernels[t])) { // two virtual particles are fixed: their gradient stays
             left[t].push_back(i);
             return;
         }
@@ -317,11 +319,13 @@ void SphStressEngine::fillRows(int threads) {
     forEachPair(threads, [&](int, long, Pair& p, const long* slots) { fillEntries(p, slots); });
 }
 
-bool SphStressEngine::pairGeometry(Pair& p) const {
+bool SphStressEngine::pairGeometry(Pair& p, hmsph::Kernel& kernel) const {
     const Vector3r rij = pairVector(p);
     p.distance = rij.norm();
     if (p.distance >= smoothing_[p.k1] + smoothing_[p.k2]) return false; // the support, as Ig2
-    const hmsph::Kernel kernel(static_cast<hmsph::KernelType>(p.kernelType), p.smoothingLength);
+    const auto type = static_cast<hmsph::KernelType>(p.kernelType);
+    if (kernel.smoothing_length() != p.smoothingLength || kernel.type() != type)
+        kernel = hmsph::Kernel(type, p.smoothingLength);
     p.kernelValue = kernel.value(p.distance);
     p.gradient = kernel.gradient(rij, p.distance);
     return true;
@@ -350,12 +354,17 @@ void SphStressEngine::eraseLeaving() {
     leaving_.clear();
 }
 
-// The pairs cut in this step (cutPairs_) that are interactions: Law2 removes them at the
-// next step (SphGeom.erasePending), without Ig2 reading the states' severed lists.
+// The listed pairs cut in this step (cutPairs_) carry no force in it (Pair.cutNow); those
+// that are interactions Law2 removes at the next step (SphGeom.erasePending), without Ig2
+// reading the states' severed lists. The other listed pairs are not cut: the list holds
+// none that was cut before this step.
 void SphStressEngine::markCutPairs() {
     for (const auto& c : cutPairs_) {
         const long i = listedPair(c.first, c.second);
-        if (i >= 0 && pairAt(i).geom) pairAt(i).geom->erasePending = true;
+        if (i < 0) continue;
+        Pair& p = pairAt(i);
+        p.cutNow = true;
+        if (p.geom) p.geom->erasePending = true;
     }
 }
 
@@ -596,7 +605,7 @@ void SphStressEngine::velocityGradients(int threads) {
             for (long e = first; e < last; ++e) {
                 const Neighbour& nb = neighbours_[e];
                 const Kinematics& kj = kinematics_[nb.k];
-                a += hmsph::quadratic_moment_term(kj.volume, nb.gradient, kj.pos - ki.pos);
+                hmsph::add_quadratic_moment_term(a, kj.volume, nb.gradient, kj.pos - ki.pos);
             }
             quadratic_[k] = hmsph::quadratic_correction_rows(a, h, rows_[k]);
         }
@@ -810,27 +819,26 @@ void SphStressEngine::updateArtificialStress(const Particle& p) const {
 // depend on the number of threads. Pairs cut in this step carry no force.
 void SphStressEngine::pairForces(int threads) {
     const Real dt = scene->dt;
-    rowForces_.resize(neighbours_.size());
+    pairForces_.resize(neighbours_.size()); // two per pair
     const long n = particles_.size();
     sides_.resize(n);
     severedLeft_.resize(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const FracturingSphState& s = *particles_[k].state;
-        sides_[k] = {s.stress, s.artificialStress, s.velGrad,    s.correction,      s.mass,
-                     s.rho,    s.maxDamage,        s.isBoundary, !s.severed.empty()};
+        sides_[k] = {s.stress, s.artificialStress, s.velGrad, s.correction, s.mass, s.rho, s.maxDamage, s.isBoundary};
         severedLeft_[k] = s.severed.size();
     }
-    forEachPair(threads, [&](int, long, Pair& p, const long* slots) {
+    forEachPair(threads, [&](int, long i, Pair& p, const long*) {
+        Vector3r* forces = pairForces_.data() + 2 * i;
         if (!p.phys) { // two virtual particles: no force
-            rowForces_[slots[0]] = rowForces_[slots[1]] = Vector3r::Zero();
+            forces[0] = forces[1] = Vector3r::Zero();
             return;
         }
         const ForceSide& s1 = sides_[p.k1];
         const ForceSide& s2 = sides_[p.k2];
-        const bool cut = (s1.anySevered || s2.anySevered) && !uncut(p); // anySevered: without reading the states
         Vector3r f = Vector3r::Zero();
-        if (!cut) {
+        if (!p.cutNow) {
             const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
             const PairGeometry g{pairVector(p), p.distance, p.kernelValue, p.gradient};
             f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
@@ -839,13 +847,13 @@ void SphStressEngine::pairForces(int threads) {
         }
         p.phys->force = f;
         writeGeometry(p); // in the same pass as its SphPhys
-        rowForces_[slots[0]] = f;
-        rowForces_[slots[1]] = -f;
+        forces[0] = f;
+        forces[1] = -f;
     });
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();
-        for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) force += rowForces_[e];
+        for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) force += pairForces_[entryPair_[e]];
         scene->forces.addForce(particles_[k].body->id, force);
     }
 }

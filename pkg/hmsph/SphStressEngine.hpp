@@ -115,6 +115,7 @@ private:
         Real distance = 0;        // |x_1 - x_2|
         Real kernelValue = 0;     // W(distance)
         int kernelType = 0;       // hmsph::KernelType (SphPhys)
+        bool cutNow = false;      // cut by a full fracture of this step (markCutPairs): no force
     };
     // What pairForce reads of a pair's geometry (an SphGeom's members of the same names).
     struct PairGeometry {
@@ -124,7 +125,9 @@ private:
     };
     // The pair's geometry at this step's positions, as Ig2 and Law2 compute it (the same
     // bits): false, and nothing set but the distance, if it is out of the support.
-    bool pairGeometry(Pair& p) const;
+    // `kernel` is the caller's last kernel, made again only when the pair's h or type differ
+    // (the same constants, so the same bits, without a division per pair).
+    bool pairGeometry(Pair& p, hmsph::Kernel& kernel) const;
     void writeGeometry(const Pair& p) const; // to its SphGeom, stamped with this iteration
     Vector3r pairVector(const Pair& p) const {
         return kinematics_[p.k1].pos - (kinematics_[p.k2].pos + Vector3r::Zero()); // as Ig2 (shift2 = 0)
@@ -143,7 +146,9 @@ private:
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
     std::vector<long> rowStart_, rowEnd_;
     std::vector<Neighbour> neighbours_;
-    std::vector<Vector3r> rowForces_;       // force on the row's particle from the neighbour (this step's, signed)
+    // This step's pair forces in the list's order: 2 i on pair i's k1, 2 i + 1 on its k2
+    // (written in sequence; the rows read them through entryPair_).
+    std::vector<Vector3r> pairForces_;
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
     std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
@@ -167,7 +172,6 @@ private:
         Matrix3r stress, artificialStress, velGrad, correction;
         Real mass, rho, maxDamage;
         bool isBoundary;
-        bool anySevered; // its list of cut pairs is not empty
     };
     std::vector<ForceSide> sides_;
     void collectPairs(int threads); // at most `threads` OpenMP threads

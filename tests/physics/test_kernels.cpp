@@ -349,6 +349,31 @@ TEST(QuadraticCorrection, ExactForQuadraticFieldsWhereBonetLokIsNot) {
     }
 }
 
+TEST(QuadraticCorrection, AccumulatingInPlaceGivesTheBitsOfTheTermAndTheSum) {
+    // The engine sums A_i with add_quadratic_moment_term; its results are compared bit for
+    // bit with runs that summed the terms, so the two must agree exactly, not closely.
+    const double dx = 1.5e-3;
+    const Kernel w(KernelType::CubicSpline, 1.3 * dx);
+    const auto surface = lattice(dx, w.support_radius(), true);
+    Matrix9 summed = Matrix9::Zero(), in_place = Matrix9::Zero();
+    int k = 0;
+    for (const auto& nb : surface) {
+        if (nb.x.norm() == 0.0) continue;
+        // an irregular neighbourhood: offsets and volumes with all their bits in use
+        const Vector3 d = nb.x + 1e-4 * dx * Vector3(std::sin(k + 1.0), std::cos(3.0 * k), std::sin(0.7 * k * k));
+        const double v = nb.volume * (1.0 + 0.01 * std::sin(5.0 * k));
+        const Vector3 g = w.gradient(-d);
+        summed += quadratic_moment_term(v, g, d);
+        add_quadratic_moment_term(in_place, v, g, d);
+        ++k;
+    }
+    EXPECT_GT(k, 30);
+    EXPECT_GT(summed.cwiseAbs().maxCoeff(), 0.0);
+    for (int i = 0; i < 9; ++i) {
+        for (int j = 0; j < 9; ++j) EXPECT_EQ(summed(i, j), in_place(i, j)) << i << ", " << j;
+    }
+}
+
 TEST(QuadraticCorrection, ReducesToBonetLokInASymmetricNeighbourhood) {
     const double dx = 1e-3;
     const Kernel w(KernelType::CubicSpline, 1.3 * dx);

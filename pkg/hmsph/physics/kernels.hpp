@@ -193,6 +193,11 @@ inline Matrix9 quadratic_moment_term(double V_j, const Vector3& g, const Vector3
     return V_j * quadratic_test_vector(g, d) * quadratic_basis(d).transpose();
 }
 
+/// a += quadratic_moment_term(V_j, g, d), the same bits, without the 9 x 9 temporary.
+inline void add_quadratic_moment_term(Matrix9& a, double V_j, const Vector3& g, const Vector3& d) {
+    a.noalias() += (V_j * quadratic_test_vector(g, d)) * quadratic_basis(d).transpose();
+}
+
 /// R_i, the first three rows of A_i^-1, so that G_j = R_i t_j. `h` is the smoothing
 /// length, which scales A's Hessian part (for the conditioning test). Returns false, and
 /// leaves `rows` untouched, when A_i is singular or too ill-conditioned to be inverted
