@@ -292,13 +292,19 @@ void SphStressEngine::refreshPairs(int threads) {
     const int lists = chunks_.size();
     std::vector<std::vector<long>> left(lists); // pair indices in the list
     std::vector<hmsph::Kernel> kernels(lists, hmsph::Kernel(hmsph::KernelType::CubicSpline, 1));
-    forEachPair(threads, [&](int t, long i, Pair& p, const long* slots) {
-        if (p.phys && !pairGeometry(p, kernels[t])) { // two virtual particles are fixed: their gradient stays
-            left[t].push_back(i);
-            return;
-        }
-        fillEntries(p, slots);
-    });
+    // Not the pairs of two virtual particles: they are fixed, their gradients stay, and so
+    // do their entries, filled with the rows (dropEntry moves them with the rest of a row).
+    const bool withVirtual = false;
+    forEachPair(
+        threads,
+        [&](int t, long i, Pair& p, const long* slots) {
+            if (!pairGeometry(p, kernels[t])) {
+                left[t].push_back(i);
+                return;
+            }
+            fillEntries(p, slots);
+        },
+        withVirtual);
     // the pairs that left: out of the list and their rows (the later entries, filled
     // above, move up by one)
     for (int t = 0; t < lists; ++t) {
@@ -829,27 +835,33 @@ void SphStressEngine::pairForces(int threads) {
         sides_[k] = {s.stress, s.artificialStress, s.velGrad, s.correction, s.mass, s.rho, s.maxDamage, s.isBoundary};
         severedLeft_[k] = s.severed.size();
     }
-    forEachPair(threads, [&](int, long i, Pair& p, const long*) {
-        Vector3r* forces = pairForces_.data() + 2 * i;
-        if (!p.phys) { // two virtual particles: no force
-            forces[0] = forces[1] = Vector3r::Zero();
-            return;
-        }
-        const ForceSide& s1 = sides_[p.k1];
-        const ForceSide& s2 = sides_[p.k2];
-        Vector3r f = Vector3r::Zero();
-        if (!p.cutNow) {
-            const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
-            const PairGeometry g{pairVector(p), p.distance, p.kernelValue, p.gradient};
-            f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
-                g, *p.phys, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel, gradientWeight(p.k1, p.gradient, d),
-                gradientWeight(p.k2, -p.gradient, -d), dt);
-        }
-        p.phys->force = f;
-        writeGeometry(p); // in the same pass as its SphPhys
-        forces[0] = f;
-        forces[1] = -f;
-    });
+    // The pairs of two virtual particles carry no force: zero, set once per collection (a
+    // pair keeps its index in the list until the next), and not visited below.
+    const bool withVirtual = false;
+    if (virtualForcesZeroed_ != nPairCollections) {
+        std::fill(pairForces_.begin() + 2 * chunkOffset_[chunks_.size() - 1], pairForces_.end(), Vector3r::Zero());
+        virtualForcesZeroed_ = nPairCollections;
+    }
+    forEachPair(
+        threads,
+        [&](int, long i, Pair& p, const long*) {
+            Vector3r* forces = pairForces_.data() + 2 * i;
+            const ForceSide& s1 = sides_[p.k1];
+            const ForceSide& s2 = sides_[p.k2];
+            Vector3r f = Vector3r::Zero();
+            if (!p.cutNow) {
+                const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
+                const PairGeometry g{pairVector(p), p.distance, p.kernelValue, p.gradient};
+                f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
+                    g, *p.phys, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel,
+                    gradientWeight(p.k1, p.gradient, d), gradientWeight(p.k2, -p.gradient, -d), dt);
+            }
+            p.phys->force = f;
+            writeGeometry(p); // in the same pass as its SphPhys
+            forces[0] = f;
+            forces[1] = -f;
+        },
+        withVirtual);
 #pragma omp parallel for schedule(guided) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();

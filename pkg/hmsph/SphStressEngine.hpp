@@ -149,6 +149,7 @@ private:
     // This step's pair forces in the list's order: 2 i on pair i's k1, 2 i + 1 on its k2
     // (written in sequence; the rows read them through entryPair_).
     std::vector<Vector3r> pairForces_;
+    long virtualForcesZeroed_ = -1;         // nPairCollections when those of the virtual pairs were set to zero
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
     std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
@@ -205,10 +206,11 @@ private:
     void fillRows(int threads);
     // Calls f(t, i, pair, slots) for every pair of the list that is not dropped: t its
     // chunk, i its index in the list, slots those of its entries in the rows of k1 and k2.
-    // The chunks run in parallel.
+    // The chunks run in parallel. withVirtual false: not the last chunk, the pairs of two
+    // virtual particles.
     template <class F>
-    void forEachPair(int threads, F&& f) {
-        const int lists = chunks_.size();
+    void forEachPair(int threads, F&& f, bool withVirtual = true) {
+        const int lists = chunks_.size() - (withVirtual || chunks_.empty() ? 0 : 1);
 #pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
         for (int t = 0; t < lists; ++t) {
             const long* slot = slots_.data() + 2 * chunkOffset_[t];
