@@ -281,8 +281,9 @@ public:
     static void attributes(V& v) {
         v(&FracturingSphState::stress, "stress", "Cauchy stress, tension positive [Pa].");
         v(&FracturingSphState::velGrad, "velGrad",
-          "Velocity gradient L = grad v of the last step [1/s]; 0 for a virtual particle with no real neighbour "
-          "(it enters no force).");
+          "Velocity gradient L = grad v of the last step [1/s]; 0 for a virtual particle (its stress is that of "
+          "the real particle it mirrors, and the hourglass control acts between real particles only, so it would "
+          "enter nothing).");
         v(&FracturingSphState::artificialStress, "artificialStress",
           "Artificial stress R of the momentum equation [Pa m^6/kg^2].");
         v(&FracturingSphState::correction, "correction",

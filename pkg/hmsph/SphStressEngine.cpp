@@ -10,6 +10,7 @@
 #include <limits>
 #include <omp.h>
 #include <sstream>
+#include <type_traits>
 
 namespace yade {
 
@@ -586,17 +587,26 @@ void SphStressEngine::velocityGradients(int threads) {
                 continue;
             }
         }
+        // A virtual particle's velocity gradient enters nothing (its stress is its mirror's,
+        // and the hourglass control acts between real particles): only its correction is summed.
         Matrix3r moment = Matrix3r::Zero(), sum = Matrix3r::Zero();
         Vector3r zeroth = Vector3r::Zero();
         bool damagedNearby = ki.damaged;
-        for (long e = first; e < last; ++e) {
-            const Neighbour& nb = neighbours_[e];
-            const Kinematics& kj = kinematics_[nb.k];
-            moment += hmsph::gradient_moment_term(kj.volume, kj.pos - ki.pos, nb.gradient);
-            sum += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel, nb.gradient);
-            zeroth += kj.volume * nb.gradient;
-            damagedNearby = damagedNearby || kj.damaged;
-        }
+        auto sums = [&](auto withVelocity) {
+            for (long e = first; e < last; ++e) {
+                const Neighbour& nb = neighbours_[e];
+                const Kinematics& kj = kinematics_[nb.k];
+                moment += hmsph::gradient_moment_term(kj.volume, kj.pos - ki.pos, nb.gradient);
+                if constexpr (decltype(withVelocity)::value)
+                    sum += hmsph::velocity_gradient_term(kj.volume, kj.vel - ki.vel, nb.gradient);
+                zeroth += kj.volume * nb.gradient;
+                damagedNearby = damagedNearby || kj.damaged;
+            }
+        };
+        if (ki.boundary)
+            sums(std::false_type());
+        else
+            sums(std::true_type());
         const bool correct = p.material->kernelCorrection;
         si.correction = correct ? Matrix3r(hmsph::bounded_correction_matrix(moment, p.material->correctionFloor))
                                 : Matrix3r(Matrix3r::Identity());
@@ -614,6 +624,10 @@ void SphStressEngine::velocityGradients(int threads) {
                 hmsph::add_quadratic_moment_term(a, kj.volume, nb.gradient, kj.pos - ki.pos);
             }
             quadratic_[k] = hmsph::quadratic_correction_rows(a, h, rows_[k]);
+        }
+        if (ki.boundary) {
+            si.velGrad = Matrix3r::Zero();
+            continue;
         }
         if (!quadratic_[k]) {
             // L = sum_j V_j v_ji (x) (B g_j) = (sum_j V_j v_ji (x) g_j) B^T

@@ -271,6 +271,9 @@ def test_a_smooth_wall_lets_the_soil_slide_along_it_and_reflects_the_stress():
         O.step()  # the stress engine reads the velocities before Newton moves anything
         near = [b for (i, j, k), b in ids.items() if i == 3 and 0 < j < 3 and 0 < k < 3]
         grads[smooth] = max(abs(O.bodies[b].state.velGrad[2, 0]) for b in near)
+        # the wall's particles see the layer move (their images' velocities) but their
+        # velocity gradient enters nothing, and is not computed
+        assert all(np.array_equal(np.array(O.bodies[b].state.velGrad), np.zeros((3, 3))) for b in virtual)
         s = O.bodies[ids[(2, 1, 1)]].state
         m = O.bodies[s.mirror].state.stress
         flip = -1.0 if smooth else 1.0
