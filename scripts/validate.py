@@ -29,9 +29,9 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
-- ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on one
-  strength field (the 0.6 s case takes some two hours of one thread): count and mean
-  spacing within 10 %;
+- ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on two
+  strength fields (the 0.6 s cases take some two hours of one thread each): the mean count
+  and mean spacing over the fields within 10 %;
 - ``spacing-h16``: the 16 mm bar at dx = 2 and 1.4 mm: the crack count and the mean spacing
   differ by at most 15 %;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
@@ -151,7 +151,7 @@ def trends(quick: bool) -> dict:
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
         "spacing-h16": ["bar-h16", "bar-h16-dx1.4"],
-        "rate-h16": ["bar-h16-dx1.4", "bar-h16-dx1.4-ramp0.6"],
+        "rate-h16": ["bar-h16-dx1.4", "bar-h16-dx1.4-seed2", "bar-h16-dx1.4-ramp0.6", "bar-h16-dx1.4-ramp0.6-seed2"],
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }

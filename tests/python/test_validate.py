@@ -180,13 +180,26 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings():
         assert v["passed"] is passed and "count 5 -> 5" in v["what"], v
 
 
-def test_the_16_mm_rate_pair_is_one_strength_field_at_dx_1_4():
-    assert validate.trends(False)["rate-h16"] == ["bar-h16-dx1.4", "bar-h16-dx1.4-ramp0.6"]
+def test_the_16_mm_rate_pair_is_two_strength_fields_at_dx_1_4():
+    assert validate.trends(False)["rate-h16"] == [
+        "bar-h16-dx1.4",
+        "bar-h16-dx1.4-seed2",
+        "bar-h16-dx1.4-ramp0.6",
+        "bar-h16-dx1.4-ramp0.6-seed2",
+    ]
     opts = {"thickness": 16, "spacing": 1.4, "duration": 0.6}
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6"] == ("bar", opts)
+    assert validate.cases(False)["bar-h16-dx1.4-ramp0.6-seed2"] == ("bar", dict(opts, seed=2))
+    assert validate.cases(False)["bar-h16-dx1.4-seed2"] == ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
+    # the mean over the fields: 5 and 4 -> 5 and 5 is 4.5 -> 5.0, +11.1 %, outside 10 %
     spec = {
         "a": ("bar", 16, 5, {"spacing_mm": 30.0}),
-        "b": ("bar", 16, 6, {"spacing_mm": 30.0, "duration": 0.6}),
+        "a2": ("bar", 16, 4, {"spacing_mm": 34.0}),
+        "b": ("bar", 16, 5, {"spacing_mm": 30.0, "duration": 0.6}),
+        "b2": ("bar", 16, 5, {"spacing_mm": 34.0, "duration": 0.6}),
     }
-    v = validate.check("rate-h16", rows(spec), ["a", "b"])
-    assert v["passed"] is False and "1 strength field:" in v["what"] and "(20.0 %)" in v["what"], v
+    v = validate.check("rate-h16", rows(spec), ["a", "a2", "b", "b2"])
+    assert v["passed"] is False and "2 strength fields:" in v["what"] and "(11.1 %)" in v["what"], v
+    spec["b2"] = ("bar", 16, 4, {"spacing_mm": 34.0, "duration": 0.6})
+    v = validate.check("rate-h16", rows(spec), ["a", "a2", "b", "b2"])
+    assert v["passed"] is True and "(0.0 %)" in v["what"], v
