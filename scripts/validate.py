@@ -151,7 +151,12 @@ def trends(quick: bool) -> dict:
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
         "spacing-h16": ["bar-h16", "bar-h16-dx1.4"],
-        "rate-h16": ["bar-h16-dx1.4", "bar-h16-dx1.4-seed2", "bar-h16-dx1.4-ramp0.6", "bar-h16-dx1.4-ramp0.6-seed2"],
+        "rate-h16": [
+            "bar-h16-dx1.4",
+            "bar-h16-dx1.4-seed2",
+            "bar-h16-dx1.4-ramp0.6",
+            "bar-h16-dx1.4-ramp0.6-seed2",
+        ],
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }

@@ -190,7 +190,8 @@ def test_the_16_mm_rate_pair_is_two_strength_fields_at_dx_1_4():
     opts = {"thickness": 16, "spacing": 1.4, "duration": 0.6}
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6"] == ("bar", opts)
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6-seed2"] == ("bar", dict(opts, seed=2))
-    assert validate.cases(False)["bar-h16-dx1.4-seed2"] == ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
+    seed2 = {"thickness": 16, "spacing": 1.4, "seed": 2}
+    assert validate.cases(False)["bar-h16-dx1.4-seed2"] == ("bar", seed2)
     # the mean over the fields: 5 and 4 -> 5 and 5 is 4.5 -> 5.0, +11.1 %, outside 10 %
     spec = {
         "a": ("bar", 16, 5, {"spacing_mm": 30.0}),
