@@ -214,6 +214,34 @@ def test_save_at_mid_time_reload_and_continue_matches_an_uninterrupted_run(tmp_p
         )
 
 
+def test_a_pair_cut_in_a_step_carries_no_force_in_that_step():
+    # A full fracture cuts pairs after their geometry is computed and before the pair
+    # forces: those pairs stay interactions until Law2 removes them at the next step, and
+    # in this step their SphPhys.force is zero while the uncut pairs pull.
+    shrinking_bar(threads=1)
+    engine = stress_engine()
+    for _ in range(800):
+        severed = engine.nSevered
+        O.step()
+        if engine.nSevered > severed:
+            break
+    assert engine.nSevered > severed, "the bar did not crack"
+    cut, uncut = [], []
+    for i in O.interactions:
+        s1, s2 = O.bodies[i.id1].state, O.bodies[i.id2].state
+        severed_pair = i.id2 in s1.severed or i.id1 in s2.severed
+        (cut if severed_pair else uncut).append(np.array(i.phys.force))
+    assert len(cut) > 0  # cut in this step: still interactions
+    assert all(np.array_equal(f, np.zeros(3)) for f in cut)
+    assert sum(np.linalg.norm(f) > 0 for f in uncut) > 0.9 * len(uncut)
+    O.step()  # and Law2 removes them at the next step
+
+    def is_cut(i):
+        return i.id2 in O.bodies[i.id1].state.severed or i.id1 in O.bodies[i.id2].state.severed
+
+    assert not any(is_cut(i) for i in O.interactions)
+
+
 def test_one_and_two_threads_give_the_same_cracks_and_stresses():
     results = []
     for threads in (1, 2):
