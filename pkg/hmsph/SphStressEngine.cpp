@@ -200,7 +200,7 @@ void SphStressEngine::collectPairs(int threads) {
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
     // same order whatever the interaction list's order (threads, reloads).
-#pragma omp parallel for schedule(guided) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowStart_[k + 1]);
     rowEnd_.assign(rowStart_.begin() + 1, rowStart_.end());
     rowsCompact_ = true;
@@ -570,7 +570,11 @@ void SphStressEngine::velocityGradients(int threads) {
     const long n = particles_.size();
     quadratic_.assign(n, 0);
     rows_.resize(n);
-#pragma omp parallel for schedule(guided) num_threads(threads)
+    // Small dynamic chunks in the loops over particles: a virtual particle costs little, and
+    // the samples number the real particles first, so that a guided schedule (first chunk
+    // half the loop) gave nearly all the work to one thread. Each particle is computed on
+    // its own, so the schedule does not change the bits.
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
         FracturingSphState& si = *p.state;
@@ -707,7 +711,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
     const bool colour = colorBy == "damage";
     fractured_.assign(n, 0);
     fractureNormals_.resize(n);
-#pragma omp parallel for schedule(guided) num_threads(threads) \
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads) \
     reduction(+ : cracked, active, fully, initiations, fractures, failures) reduction(max : dmax)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
@@ -876,7 +880,7 @@ void SphStressEngine::pairForces(int threads) {
             forces[1] = -f;
         },
         withVirtual);
-#pragma omp parallel for schedule(guided) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();
         for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) force += pairForces_[entryPair_[e]];
