@@ -739,7 +739,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
         updateArtificialStress(p);
         if (colour) p.shape->color = damageColor(s);
     }
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
         if (!p.state->isBoundary) continue;
