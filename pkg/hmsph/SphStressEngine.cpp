@@ -739,6 +739,8 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
         updateArtificialStress(p);
         if (colour) p.shape->color = damageColor(s);
     }
+    // The virtual particles come after the real ones: static halves would give one thread
+    // nearly all of them.
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         const Particle& p = particles_[k];
