@@ -8,8 +8,8 @@ Builds the bar as `scripts/werribee.py` does (its defaults, VTK off), runs to st
 engine's time per step (Engine.execTime), their sum and the wall time per step, then
 the interactions at the end by kind (real; candidates of the collider within the kernel
 support, which are pairs cut by a fracture, and beyond it). Steps
-1500-1800 of the default bar are in its cracking phase (some 4500 particles cracked,
-2000 fully fractured). Run two plugins one after the other, alternating, to compare them:
+1500-1800 of the default bar are in its cracking phase (some 4700 particles cracked,
+2300 fully fractured). Run two plugins one after the other, alternating, to compare them:
 on a shared machine only runs taken side by side compare.
 """
 import argparse
