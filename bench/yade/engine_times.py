@@ -7,7 +7,7 @@ Builds the bar as `scripts/werribee.py` does (its defaults, VTK off), runs to st
 --first untimed, then steps --first to --last with `O.timingEnabled` and prints each
 engine's time per step (Engine.execTime), their sum and the wall time per step, then
 the interactions at the end by kind (real; candidates of the collider within the kernel
-support, which are pairs cut by a fracture, and beyond it). Steps
+support, those cut by a fracture and any other, and beyond it). Steps
 1500-1800 of the default bar are in its cracking phase (some 4700 particles cracked,
 2300 fully fractured). Run two plugins one after the other, alternating, to compare them:
 on a shared machine only runs taken side by side compare.
@@ -55,19 +55,22 @@ def commit():
 
 def interaction_kinds(O):
     """The interactions by kind: real (SPH pairs), and the collider's candidates that are
-    not: within the kernel support (pairs cut by a fracture) or beyond it."""
-    real = cut = beyond = 0
+    not: within the kernel support and cut by a fracture, within it for another reason
+    (none is expected at the end of a step), or beyond it."""
+    kinds = {"real": 0, "cut": 0, "other": 0, "beyond": 0}
     for i in O.interactions.all():
         if i.isReal:
-            real += 1
+            kinds["real"] += 1
             continue
-        s1, s2 = O.bodies[i.id1], O.bodies[i.id2]
-        support = s1.shape.smoothingLength + s2.shape.smoothingLength
-        if (s1.state.pos - s2.state.pos).norm() < support:
-            cut += 1
+        b1, b2 = O.bodies[i.id1], O.bodies[i.id2]
+        support = b1.shape.smoothingLength + b2.shape.smoothingLength
+        if (b1.state.pos - b2.state.pos).norm() >= support:
+            kinds["beyond"] += 1
+        elif i.id2 in b1.state.severed or i.id1 in b2.state.severed:
+            kinds["cut"] += 1
         else:
-            beyond += 1
-    return {"real": real, "cut": cut, "beyond": beyond}
+            kinds["other"] += 1
+    return kinds
 
 
 def main(argv):
@@ -82,7 +85,8 @@ def main(argv):
     if setup.steps_estimate < o.last:
         raise SystemExit(f"--last {o.last}: the run has some {setup.steps_estimate} steps only")
     run = hmsph.runs.build(setup)
-    O.run(o.first, True)
+    if o.first > 0:  # O.run(0) would not stop
+        O.run(o.first, True)
     O.timingEnabled = True
     for e in O.engines:
         e.execTime = 0
@@ -97,8 +101,8 @@ def main(argv):
     print(f"{'sum':<24s} {total:8.2f} ms/step; wall {wall * 1e3 / n:.2f} ms/step; "
           f"{len(O.interactions)} interactions, {len(O.bodies)} bodies")
     kinds = interaction_kinds(O)
-    print("interactions at the end: {real} real, {cut} cut within the support, {beyond} beyond it"
-          .format(**kinds))
+    print("interactions at the end: {real} real, {cut} cut within the support, {other} other within it, "
+          "{beyond} beyond it".format(**kinds))
     if o.json:
         with open(o.json, "w") as f:
             record = {"commit": commit(), "plugin": run.plugin, "threads": o.threads,
