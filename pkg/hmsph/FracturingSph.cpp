@@ -288,7 +288,14 @@ bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const 
     // Two virtual particles: SphStressEngine keeps their pairs itself (they do not move).
     if (!I->isReal() && !force && f1 && f2 && f1->isBoundary && f2->isBoundary) return false;
     const bool severed = (f1 && f1->isSevered(I->id2)) || (f2 && f2->isSevered(I->id1));
-    if (!I->isReal() && !force && severed) return false;
+    if (!I->isReal() && !force && severed) {
+        // Cut for good: InteractionLoop passes this candidate by without calling Ig2 again
+        // until the collider drops it (a new candidate of the two starts with the flag set)
+        // or SphStressEngine marks it again (a severed list shortened from Python).
+        I->functorCache.geomExists = false;
+        return false;
+    }
+    if (force) I->functorCache.geomExists = true; // made real on request, even if cut before
     if (!I->geom) I->geom = shared_ptr<IGeom>(new SphGeom);
     auto& g = static_cast<SphGeom&>(*I->geom);
     g.rij = rij;

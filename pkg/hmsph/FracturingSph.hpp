@@ -334,7 +334,9 @@ public:
         v(&FracturingSphState::joinedSide, "joinedSide",
           "Side of its last full fracture the particle joined: +1 the side lastFractureNormal points to, -1 the other, 0 none.");
         v(&FracturingSphState::severed, "severed",
-          "Ids of neighbours whose interaction was removed for good by a full fracture.");
+          "Ids of neighbours whose interaction was removed for good by a full fracture. An id taken out of the list "
+          "(from Python, between steps) makes the pair again within two steps: InteractionLoop passes a cut "
+          "candidate by once it has seen it cut, until SphStressEngine sees the shorter list.");
         v(&FracturingSphState::solverFailures, "solverFailures",
           "Steps in which the local traction-continuity solve failed.");
         v(&FracturingSphState::crackWork, "crackWork",

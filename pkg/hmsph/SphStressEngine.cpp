@@ -520,6 +520,7 @@ void SphStressEngine::action() {
     if (particles_.empty()) return;
     const int threads = ompThreads > 0 ? std::min(ompThreads, omp_get_max_threads()) : omp_get_max_threads();
     copyKinematics(threads);
+    if (severedChanged_) rearmUncutCandidates();
     collectPairs(threads);
     velocityGradients(threads);
     StepCounts counts = updateParticles(threads);
@@ -561,6 +562,20 @@ void SphStressEngine::copyKinematics(int threads) {
         }
     }
     severedChanged_ = severedCount_ != severedLeft_;
+}
+
+// Ig2 marks a candidate cut for good so that InteractionLoop passes it by until the
+// collider drops it. A severed list shortened from Python may free such a candidate:
+// the particle's candidates are marked again, and the next InteractionLoop looks at them
+// (those still cut are marked anew). After the particles changed, all are.
+void SphStressEngine::rearmUncutCandidates() {
+    const long n = particles_.size();
+    const bool all = particlesChanged_ || long(severedLeft_.size()) != n;
+    for (long k = 0; k < n; ++k) {
+        if (!all && severedCount_[k] >= severedLeft_[k]) continue;
+        for (const auto& entry : particles_[k].body->intrs)
+            if (!entry.second->isReal()) entry.second->functorCache.geomExists = true;
+    }
 }
 
 // Velocity gradient and kernel correction of every particle. Reads the neighbours'

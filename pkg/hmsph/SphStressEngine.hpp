@@ -262,6 +262,7 @@ private:
     void collectParticles();
     void buildModels();
     void copyKinematics(int threads);
+    void rearmUncutCandidates();
     void velocityGradients(int threads);
     struct StepCounts {
         long cracked = 0, active = 0, fully = 0, initiations = 0, fractures = 0, severed = 0, failures = 0;

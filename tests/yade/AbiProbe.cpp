@@ -197,9 +197,17 @@ public:
         d["iterLastSeen"] = I->iterLastSeen;
         d["iterBorn"] = I->iterBorn;
         d["cellDist"] = I->cellDist;
+        d["geomExists"] = I->functorCache.geomExists;
+        d["hasGeomFunctor"] = bool(I->functorCache.geom);
         d["geomClass"] = I->geom ? I->geom->getClassName() : std::string();
         d["physClass"] = I->phys ? I->phys->getClassName() : std::string();
         return d;
+    }
+    static bool setGeomExists(int id1, int id2, bool exists) {
+        const shared_ptr<Interaction>& I = currentScene().interactions->find(id1, id2);
+        if (!I) return false;
+        I->functorCache.geomExists = exists;
+        return true;
     }
     static void addForce(int id, const Vector3r& f, const Vector3r& t) {
         Scene& s = currentScene();
@@ -238,6 +246,7 @@ public:
         cls.def("readBody", &readBody).staticmethod("readBody");
         cls.def("writeBody", &writeBody).staticmethod("writeBody");
         cls.def("readInteraction", &readInteraction).staticmethod("readInteraction");
+        cls.def("setGeomExists", &setGeomExists).staticmethod("setGeomExists");
         cls.def("addForce", &addForce).staticmethod("addForce");
         cls.def("getForce", &getForce).staticmethod("getForce");
         cls.def("readEngine", &readEngine).staticmethod("readEngine");

@@ -130,6 +130,26 @@ def test_bound_interaction_and_force_round_trip():
     assert tuple(Probe.getForce(i)) == (-7, 0, 0.5)
 
 
+def test_geom_exists_is_the_flag_interaction_loop_reads():
+    # apart, bounds overlapping: a candidate that InteractionLoop has dispatched, not real
+    (i, j), _ = two_spheres()
+    O.bodies[j].state.pos = (0.23, 0, 0)
+    O.bodies[j].state.blockedDOFs = O.bodies[i].state.blockedDOFs = "xyzXYZ"
+    O.run(2, True)
+    got = Probe.readInteraction(i, j)
+    assert got["isReal"] is False and got["geomExists"] is True and got["hasGeomFunctor"] is True
+    # flag cleared from C++: InteractionLoop passes the pair by even once the spheres overlap
+    assert Probe.setGeomExists(i, j, False) is True
+    O.bodies[j].state.pos = (0.19, 0, 0)
+    O.run(3, True)
+    assert O.interactions[i, j].isReal is False and Probe.readInteraction(i, j)["geomExists"] is False
+    # flag set again: the next step makes the contact real
+    Probe.setGeomExists(i, j, True)
+    O.run(1, True)
+    assert O.interactions[i, j].isReal is True
+    assert Probe.setGeomExists(i, 99 if len(O.bodies) < 99 else 0, True) is False
+
+
 def test_scene_and_engine_round_trip():
     (i, j), probe = two_spheres()
     O.dt, O.trackEnergy = 2.5e-6, True

@@ -240,6 +240,16 @@ def test_a_pair_cut_in_a_step_carries_no_force_in_that_step():
         return i.id2 in O.bodies[i.id1].state.severed or i.id1 in O.bodies[i.id2].state.severed
 
     assert not any(is_cut(i) for i in O.interactions)
+    # from the step after, InteractionLoop passes the cut candidates by (Ig2 marked them),
+    # and only them
+    O.step()
+    probe = w.HmsphProbeEngine
+    flags = {True: [], False: []}
+    for i in O.interactions.all(False):
+        if not i.isReal:
+            flags[is_cut(i)].append(probe.readInteraction(i.id1, i.id2)["geomExists"])
+    assert len(flags[True]) > 0 and not any(flags[True])
+    assert len(flags[False]) > 0 and all(flags[False])
 
 
 def test_one_and_two_threads_give_the_same_cracks_and_stresses():

@@ -134,7 +134,12 @@ def test_the_engine_sees_pairs_cut_and_made_again_between_steps():
     cut = np.array(O.bodies[a].state.correction)
     assert not O.interactions[a, b].isReal
     assert np.max(np.abs(cut - before)) > 0.01 * np.max(np.abs(before))
+    O.step()  # InteractionLoop visits the cut candidate once, and passes it by from then on
+    assert not O.interactions[a, b].isReal
+    assert np.array_equal(np.array(O.bodies[a].state.correction), cut)
     O.bodies[a].state.severed = []
+    O.step()  # the engine sees the shorter list after InteractionLoop passed the candidate by
+    assert not O.interactions[a, b].isReal
     O.step()
     assert O.interactions[a, b].isReal
     assert np.array_equal(np.array(O.bodies[a].state.correction), before)
