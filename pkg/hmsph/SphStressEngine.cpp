@@ -726,6 +726,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
     const bool colour = colorBy == "damage";
     fractured_.assign(n, 0);
     fractureNormals_.resize(n);
+    sides_.resize(n);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads) \
     reduction(+ : cracked, active, fully, initiations, fractures, failures) reduction(max : dmax)
     for (long k = 0; k < n; ++k) {
@@ -752,6 +753,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
             dmax = std::max(dmax, s.damage);
         }
         updateArtificialStress(p);
+        sides_[k] = forceSide(s); // final for this step: the full fractures below change none of it
         if (colour) p.shape->color = damageColor(s);
     }
     // The virtual particles come after the real ones: static halves would give one thread
@@ -762,6 +764,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
         if (!p.state->isBoundary) continue;
         updateBoundaryParticle(p);
         updateArtificialStress(p);
+        sides_[k] = forceSide(*p.state);
         if (colour) p.shape->color = damageColor(*p.state);
     }
     StepCounts c;
@@ -781,6 +784,7 @@ SphStressEngine::StepCounts SphStressEngine::updateParticles(int threads) {
 long SphStressEngine::fractureParticles() {
     long severedNow = 0;
     const long n = particles_.size();
+    severedLeft_ = severedCount_; // counted up with each cut below
     for (long k = 0; k < n; ++k) {
         if (fractured_[k]) severedNow += fractureParticle(k);
     }
@@ -811,6 +815,7 @@ long SphStressEngine::fractureParticle(long k) {
             q.state->joinedSide != 0 && q.state->joinedSide * q.state->lastFractureNormal.dot(joined) < -0.5;
         if ((farSide || otherHalf) && insertSorted(s.severed, q.body->id)) {
             ++severedNow;
+            ++severedLeft_[k];
             cutPairs_.push_back({int(k), neighbours_[e].k});
         }
     }
@@ -840,6 +845,7 @@ long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
             const Vector3r crossing = xa + (da / (da - db)) * (xb - xa); // on the plane
             if (crossing.norm() < reach && insertSorted(qa.state->severed, qb.body->id)) {
                 ++severedNow;
+                ++severedLeft_[neighbours_[a].k];
                 cutPairs_.push_back({neighbours_[a].k, neighbours_[b].k});
             }
         }
@@ -862,14 +868,9 @@ void SphStressEngine::pairForces(int threads) {
     const Real dt = scene->dt;
     pairForces_.resize(neighbours_.size()); // two per pair
     const long n = particles_.size();
-    sides_.resize(n);
-    severedLeft_.resize(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (long k = 0; k < n; ++k) {
-        const FracturingSphState& s = *particles_[k].state;
-        sides_[k] = {s.stress, s.artificialStress, s.velGrad, s.correction, s.mass, s.rho, s.maxDamage, s.isBoundary};
-        severedLeft_[k] = s.severed.size();
-    }
+    // sides_ holds what the forces read of the particles (written by updateParticles, while
+    // each particle's state was at hand), severedLeft_ the lengths of their severed lists
+    // (counted by fractureParticles).
     // The pairs of two virtual particles carry no force: zero, set once per collection (a
     // pair keeps its index in the list until the next), and not visited below.
     const bool withVirtual = false;

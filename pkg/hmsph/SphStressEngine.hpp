@@ -174,7 +174,10 @@ private:
         Real mass, rho, maxDamage;
         bool isBoundary;
     };
-    std::vector<ForceSide> sides_;
+    std::vector<ForceSide> sides_; // this step's, written as updateParticles finishes each particle
+    static ForceSide forceSide(const FracturingSphState& s) {
+        return {s.stress, s.artificialStress, s.velGrad, s.correction, s.mass, s.rho, s.maxDamage, s.isBoundary};
+    }
     void collectPairs(int threads); // at most `threads` OpenMP threads
     // Pairs of two virtual particles are no YADE interactions (Ig2 does not make them):
     // virtual particles do not move, so their pairs within the support are found here and
