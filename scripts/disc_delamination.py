@@ -33,7 +33,6 @@ from __future__ import annotations
 import argparse
 import glob
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -44,6 +43,7 @@ sys.path.insert(0, str(ROOT / "py"))
 import numpy as np  # noqa: E402
 
 from hmsph.analysis import delamination  # noqa: E402
+from hmsph.framework import summary as run_summary  # noqa: E402
 
 CASES = ("bonded", "strong-bottom")
 BOTTOM_STRENGTH_FACTOR = 5.0
@@ -179,14 +179,6 @@ def plot(res: dict, path: Path):
     plt.close(fig)
 
 
-def commit() -> str:
-    try:
-        return subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def main(argv=None) -> int:
     parser = argument_parser()
     args = parser.parse_args(argv)
@@ -211,7 +203,7 @@ def main(argv=None) -> int:
     for text, ok, measured in verdicts:
         print(f"{'passed' if ok else 'FAILED'}: {text}: {measured}")
     doc = {
-        "commit": commit(),
+        "commit": run_summary.commit(ROOT),
         "thickness_mm": args.thickness,
         "spacing_mm": args.spacing,
         "bottom_strength_factor": BOTTOM_STRENGTH_FACTOR,

@@ -55,7 +55,6 @@ import argparse
 import importlib.util
 import json
 import shlex
-import subprocess
 import sys
 from pathlib import Path
 
@@ -380,22 +379,11 @@ def _pct(d):
     return "-" if d is None else f"{100 * d:.1f} %"
 
 
-def _git(*args) -> str:
-    return subprocess.run(
-        ["git", "-C", str(ROOT), *args], capture_output=True, text=True, check=True
-    ).stdout.strip()
-
-
 def commit() -> str:
     """The checkout's commit when the trends are checked, with '+changes' when the tree
     differs from it. A case read from an earlier run may have run on another commit: its
     summary.json names the plugin it ran with (``sph.plugin``)."""
-    try:
-        head = _git("rev-parse", "--short", "HEAD")
-        dirty = _git("status", "--porcelain", "--untracked-files=no")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown (not a git checkout)"
-    return head + ("+changes" if dirty else "")
+    return run_summary.commit(ROOT)
 
 
 def command(yade, kind, opts, folder, threads):

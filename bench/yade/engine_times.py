@@ -15,7 +15,6 @@ on a shared machine only runs taken side by side compare.
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 
@@ -28,6 +27,7 @@ try:
 except ImportError:  # a source checkout: the package is in ../../py
     sys.path.insert(0, os.path.join(HERE, "..", "..", "py"))
     import hmsph.runs
+import hmsph.framework.summary  # noqa: E402
 
 
 def parse(argv):
@@ -44,13 +44,6 @@ def parse(argv):
         p.error(f"--threads must be >= 1, got {o.threads}")
     o.bar = [a for a in o.bar if a != "--"]
     return o
-
-
-def commit():
-    try:
-        return subprocess.check_output(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], text=True).strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def interaction_kinds(O):
@@ -105,8 +98,8 @@ def main(argv):
           "{beyond} beyond it".format(**kinds))
     if o.json:
         with open(o.json, "w") as f:
-            record = {"commit": commit(), "plugin": run.plugin, "threads": o.threads,
-                      "steps": [o.first, o.last], "bar": o.bar, "ms_per_step": engines,
+            record = {"commit": hmsph.framework.summary.commit(HERE), "plugin": run.plugin,
+                      "threads": o.threads, "steps": [o.first, o.last], "bar": o.bar, "ms_per_step": engines,
                       "sum_ms_per_step": total, "wall_ms_per_step": wall * 1e3 / n,
                       "interactions": len(O.interactions), "bodies": len(O.bodies),
                       "interaction_kinds": kinds}

@@ -87,3 +87,23 @@ def test_save_and_load(tmp_path):
     assert back["measures"] == {"cif": 0.25, "positions": [0.01, 0.02], "spacing": None, "bar": True}
     assert back["particles"] == 300 and back["first_crack_shrinkage"] == -0.004
     assert summary.problems(back) == []
+
+
+def test_commit_names_the_checkout_and_its_changes(tmp_path):
+    import subprocess
+
+    def git(*args):
+        subprocess.run(["git", "-C", str(tmp_path), *args], check=True, capture_output=True)
+
+    assert summary.commit(tmp_path) == "unknown (not a git checkout)"
+    git("init", "-q")
+    (tmp_path / "a.txt").write_text("one\n")
+    git("add", "a.txt")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "first")
+    head = subprocess.run(["git", "-C", str(tmp_path), "rev-parse", "--short", "HEAD"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    assert summary.commit(tmp_path) == head and len(head) >= 7
+    (tmp_path / "new.txt").write_text("untracked\n")
+    assert summary.commit(tmp_path) == head  # untracked files are no change
+    (tmp_path / "a.txt").write_text("two\n")
+    assert summary.commit(tmp_path) == head + "+changes"

@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
 from pathlib import Path
 
 import numpy as np
 
 from hmsph.framework import memory
 
-__all__ = ["MODELS", "SCHEMA", "shared", "problems", "check", "plain", "save", "load"]
+__all__ = ["MODELS", "SCHEMA", "shared", "problems", "check", "plain", "save", "load", "commit"]
 
 #: The models that write summaries.
 MODELS = ("SPH", "DEM")
@@ -131,3 +132,21 @@ def save(summary: dict, path) -> Path:
 def load(path) -> dict:
     """Read a summary written by :func:`save`."""
     return json.loads(Path(path).read_text())
+
+
+def commit(path) -> str:
+    """The commit of the git checkout that holds ``path`` (short form), with '+changes'
+    when its tracked files differ from it; 'unknown (not a git checkout)' when there is
+    none (or no git). What a table, figure or benchmark record says it came from."""
+
+    def git(*args):
+        return subprocess.run(
+            ["git", "-C", str(path), *args], capture_output=True, text=True, check=True
+        ).stdout.strip()
+
+    try:
+        head = git("rev-parse", "--short", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown (not a git checkout)"
+    return head + ("+changes" if dirty else "")
