@@ -138,8 +138,9 @@ private:
     void eraseLeaving();
     bool mustCollect_ = true; // the pair log holds destructions that are not the engine's own
     // Each particle's smoothing length and length of its severed list at the start of
-    // this step, and the severed lists' lengths left by the last step: a list changed in
-    // between (from Python) makes the pair list be collected again.
+    // this step, and the severed lists' lengths left by the last step (counted up by
+    // fractureParticles): a list changed in between (from Python) makes the pair list be
+    // collected again, and a shortened one its particle's cut candidates be looked at again.
     std::vector<Real> smoothing_, lastSmoothing_;
     std::vector<long> severedCount_, severedLeft_;
     bool severedChanged_ = true;
