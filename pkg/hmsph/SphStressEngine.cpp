@@ -866,22 +866,17 @@ void SphStressEngine::updateArtificialStress(const Particle& p) const {
 // depend on the number of threads. Pairs cut in this step carry no force.
 void SphStressEngine::pairForces(int threads) {
     const Real dt = scene->dt;
-    pairForces_.resize(neighbours_.size()); // two per pair
+    pairForces_.resize(neighbours_.size()); // one per row entry
     const long n = particles_.size();
     // sides_ holds what the forces read of the particles (written by updateParticles, while
     // each particle's state was at hand), severedLeft_ the lengths of their severed lists
     // (counted by fractureParticles).
-    // The pairs of two virtual particles carry no force: zero, set once per collection (a
-    // pair keeps its index in the list until the next), and not visited below.
+    // The pairs of two virtual particles carry no force: not visited below, and their
+    // entries not summed in the rows.
     const bool withVirtual = false;
-    if (virtualForcesZeroed_ != nPairCollections) {
-        std::fill(pairForces_.begin() + 2 * chunkOffset_[chunks_.size() - 1], pairForces_.end(), Vector3r::Zero());
-        virtualForcesZeroed_ = nPairCollections;
-    }
     forEachPair(
         threads,
-        [&](int, long i, Pair& p, const long*) {
-            Vector3r* forces = pairForces_.data() + 2 * i;
+        [&](int, long, Pair& p, const long* slots) {
             const ForceSide& s1 = sides_[p.k1];
             const ForceSide& s2 = sides_[p.k2];
             Vector3r f = Vector3r::Zero();
@@ -894,14 +889,19 @@ void SphStressEngine::pairForces(int threads) {
             }
             p.phys->force = f;
             writeGeometry(p); // in the same pass as its SphPhys
-            forces[0] = f;
-            forces[1] = -f;
+            pairForces_[slots[0]] = f;
+            pairForces_[slots[1]] = -f;
         },
         withVirtual);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();
-        for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) force += pairForces_[entryPair_[e]];
+        if (!kinematics_[k].boundary) {
+            for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) force += pairForces_[e];
+        } else {
+            for (long e = rowStart_[k]; e < rowEnd_[k]; ++e)
+                if (!kinematics_[neighbours_[e].k].boundary) force += pairForces_[e];
+        }
         scene->forces.addForce(particles_[k].body->id, force);
     }
 }

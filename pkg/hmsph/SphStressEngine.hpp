@@ -147,10 +147,10 @@ private:
     std::vector<int> particleOf_; // body id -> index in particles_, -1 if not an SPH particle
     std::vector<long> rowStart_, rowEnd_;
     std::vector<Neighbour> neighbours_;
-    // This step's pair forces in the list's order: 2 i on pair i's k1, 2 i + 1 on its k2
-    // (written in sequence; the rows read them through entryPair_).
+    // This step's pair forces in the rows' order: entry e of particle k's row holds the
+    // force of that pair on k (written through the pair's slots, then summed along the row
+    // in sequence). The entries of pairs of two virtual particles are not written.
     std::vector<Vector3r> pairForces_;
-    long virtualForcesZeroed_ = -1;         // nPairCollections when those of the virtual pairs were set to zero
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
     std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
