@@ -893,6 +893,7 @@ void SphStressEngine::pairForces(int threads) {
             pairForces_[slots[1]] = -f;
         },
         withVirtual);
+    particleForces_.resize(n);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (long k = 0; k < n; ++k) {
         Vector3r force = Vector3r::Zero();
@@ -902,8 +903,11 @@ void SphStressEngine::pairForces(int threads) {
             for (long e = rowStart_[k]; e < rowEnd_[k]; ++e)
                 if (!kinematics_[neighbours_[e].k].boundary) force += pairForces_[e];
         }
-        scene->forces.addForce(particles_[k].body->id, force);
+        particleForces_[k] = force;
     }
+    // Added from one thread: ForceContainer::addForce writes per-thread bookkeeping that
+    // the threads share cache lines of, so that calls from both threads slowed each other.
+    for (long k = 0; k < n; ++k) scene->forces.addForce(particles_[k].body->id, particleForces_[k]);
 }
 
 // Stops the run, naming the body (the lowest id) and the iteration, if a particle's

@@ -151,6 +151,7 @@ private:
     // force of that pair on k (written through the pair's slots, then summed along the row
     // in sequence). The entries of pairs of two virtual particles are not written.
     std::vector<Vector3r> pairForces_;
+    std::vector<Vector3r> particleForces_;  // each particle's sum of them (particles_ order)
     std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
     std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
