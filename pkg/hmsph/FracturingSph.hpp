@@ -557,14 +557,24 @@ public:
     // mass, stress, artificialStress, velGrad, maxDamage, isBoundary): SphStressEngine
     // passes a contiguous copy of them. The geometry g is an SphGeom or anything with its
     // members rij, distance, kernelValue and kernelGradient: SphStressEngine passes its own
-    // copy of the pair's, which it also writes to the SphGeom.
-    template <class Geometry, class Side>
-    static Vector3r pairForce(const Geometry& g, SphPhys& ph, const Side& s1, const Side& s2, const Vector3r& v12,
+    // copy of the pair's, which it also writes to the SphGeom. The pair's constants ph are
+    // an SphPhys or anything with its members read here (smoothingLength, soundSpeed,
+    // kernelAtSpacing, alpha, beta, exponent, hourglassStiffness) and its hourglass, which
+    // this advances while the pair is intact (intactPair) and sets to zero when not:
+    // SphStressEngine passes its own copy of the constants, and hands the hourglass to and
+    // from the SphPhys.
+    template <class Geometry, class Side, class Phys>
+    static Vector3r pairForce(const Geometry& g, Phys& ph, const Side& s1, const Side& s2, const Vector3r& v12,
                               const Vector3r& g12, const Vector3r& g21, Real dt);
+    // Both particles real and never damaged: the pair's hourglass control acts.
+    template <class Side>
+    static bool intactPair(const Side& s1, const Side& s2) {
+        return !s1.isBoundary && !s2.isBoundary && s1.maxDamage == 0 && s2.maxDamage == 0;
+    }
 };
 
-template <class Geometry, class Side>
-Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const Geometry& g, SphPhys& ph, const Side& s1, const Side& s2,
+template <class Geometry, class Side, class Phys>
+Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const Geometry& g, Phys& ph, const Side& s1, const Side& s2,
                                                        const Vector3r& v12, const Vector3r& g12, const Vector3r& g21,
                                                        Real dt) {
     if (!(s1.rho > 0) || !(s2.rho > 0)) return Vector3r::Zero(); // SphStressEngine reports such bodies
@@ -579,8 +589,7 @@ Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const Geometry& g, SphPhy
     const Vector3r f =
         hmsph::corrected_pair_force(s1.mass, s2.mass, s1.mass / s1.rho, s2.mass / s2.rho, s1.stress, s2.stress, g12,
                                     g21, s1.artificialStress, s2.artificialStress, fn, viscosity, g.kernelGradient);
-    const bool intact = !s1.isBoundary && !s2.isBoundary && s1.maxDamage == 0 && s2.maxDamage == 0;
-    if (!(ph.hourglassStiffness > 0) || !intact || !(g.distance > 0)) {
+    if (!(ph.hourglassStiffness > 0) || !intactPair(s1, s2) || !(g.distance > 0)) {
         ph.hourglass = 0;
         return f;
     }

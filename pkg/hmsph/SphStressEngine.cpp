@@ -140,7 +140,7 @@ void SphStressEngine::collectPairs(int threads) {
             const bool left = g.leftToEngine(scene->iter);
             if (g.severed || (!left && g.distance >= g.support)) continue; // Law2 removed it
             auto& ph = static_cast<SphPhys&>(*I.phys);
-            Pair p{k1, k2, Vector3r::Zero(), &ph, &g, ph.smoothingLength, 0, 0, ph.kernel};
+            Pair p = makePair(k1, k2, ph, g);
             const bool cut = g.erasePending || !uncut(p);
             if (cut || !pairGeometry(p, kernel)) {
                 if (left) leaving[t].push_back({I.id1, I.id2});
@@ -223,6 +223,18 @@ void SphStressEngine::collectPairs(int threads) {
             entryPair_[slots_[2 * i + 1]] = 2 * i + 1;
         }
     }
+}
+
+SphStressEngine::Pair SphStressEngine::makePair(int k1, int k2, SphPhys& ph, SphGeom& g) {
+    Pair p{k1, k2, Vector3r::Zero(), &ph, &g, ph.smoothingLength, 0, 0, ph.kernel};
+    p.soundSpeed = ph.soundSpeed;
+    p.kernelAtSpacing = ph.kernelAtSpacing;
+    p.alpha = ph.alpha;
+    p.beta = ph.beta;
+    p.exponent = ph.exponent;
+    p.hourglassStiffness = ph.hourglassStiffness;
+    p.hourglass = ph.hourglass;
+    return p;
 }
 
 // Drops the pairs cut since the list was made (cutPairs_) from the list and its rows, if
@@ -883,9 +895,12 @@ void SphStressEngine::pairForces(int threads) {
             if (!p.cutNow) {
                 const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
                 const PairGeometry g{pairVector(p), p.distance, p.kernelValue, p.gradient};
+                const bool intact = Law2_SphGeom_SphPhys_FracturingSph::intactPair(s1, s2);
+                if (intact) p.hourglass = p.phys->hourglass; // as Python may have left it
                 f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
-                    g, *p.phys, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel,
-                    gradientWeight(p.k1, p.gradient, d), gradientWeight(p.k2, -p.gradient, -d), dt);
+                    g, p, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel, gradientWeight(p.k1, p.gradient, d),
+                    gradientWeight(p.k2, -p.gradient, -d), dt);
+                p.phys->hourglass = p.hourglass;
             }
             p.phys->force = f;
             writeGeometry(p); // in the same pass as its SphPhys

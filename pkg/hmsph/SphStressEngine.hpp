@@ -116,7 +116,14 @@ private:
         Real kernelValue = 0;     // W(distance)
         int kernelType = 0;       // hmsph::KernelType (SphPhys)
         bool cutNow = false;      // cut by a full fracture of this step (markCutPairs): no force
+        // What pairForce reads of the pair's SphPhys, copied when the list is collected, so
+        // that the pair loop loads nothing from the scattered SphPhys but the hourglass
+        // stretch of an intact pair (as Python may have set it): it only stores the force and
+        // the stretch, and a store does not wait for the cache line as a load does.
+        Real soundSpeed = 0, kernelAtSpacing = 0, alpha = 0, beta = 0, exponent = 0;
+        Real hourglassStiffness = 0, hourglass = 0;
     };
+    static Pair makePair(int k1, int k2, SphPhys& ph, SphGeom& g);
     // What pairForce reads of a pair's geometry (an SphGeom's members of the same names).
     struct PairGeometry {
         Vector3r rij;
