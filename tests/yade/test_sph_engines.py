@@ -288,3 +288,30 @@ def test_a_smooth_wall_lets_the_soil_slide_along_it_and_reflects_the_stress():
     assert grads[False] > 1.0  # the rough wall shears the layer next to it (0.01 m/s over a spacing)
     with pytest.raises(Exception, match="mirrorReflection"):
         w.FracturingSphState(mirrorReflection=((2, 0, 0), (0, 1, 0), (0, 0, 1)))
+
+
+def test_an_hourglass_stretch_set_from_python_is_taken_up_by_the_next_step():
+    """The engine keeps each pair's constants and hourglass stretch in its own list between
+    steps; the stretch of an intact pair is read back from its SphPhys at every step, so
+    a value set from Python is the one the spring acts with."""
+    mat = hs.material()
+    dx = 0.002
+    ids = block(4, 4, 4, dx, mat)
+    O.engines = hs.engines(damping=0.5)
+    O.dt = 1e-7
+    O.run(3, True)  # pairs made, the list kept from here on
+    i = O.interactions[ids[(1, 1, 1)], ids[(2, 1, 1)]]
+    assert i.isReal and i.phys.hourglassStiffness > 0
+    before = i.phys.hourglass
+    assert abs(before) < 1e-12  # a block at rest: no non-affine stretch
+    stretch = 1e-6
+    i.phys.hourglass = stretch
+    collections = stress_engine().nPairCollections
+    O.run(1, True)
+    assert stress_engine().nPairCollections == collections  # the kept list, not one collected anew
+    # advanced by this step's (nearly zero) non-affine stretch from the value set, not from the old one
+    assert i.phys.hourglass == pytest.approx(stretch, rel=1e-6)
+    # and the spring pulls particle 1 towards 2 (along +x): k e n, n = (x2 - x1) / r
+    v1, v2 = O.bodies[i.id1].state, O.bodies[i.id2].state
+    k = i.phys.hourglassStiffness * (v1.mass / v1.rho) * (v2.mass / v2.rho) * i.geom.kernelValue / i.geom.distance**2
+    assert i.phys.force[0] == pytest.approx(k * stretch, rel=1e-3)
