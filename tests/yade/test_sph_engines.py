@@ -313,5 +313,6 @@ def test_an_hourglass_stretch_set_from_python_is_taken_up_by_the_next_step():
     assert i.phys.hourglass == pytest.approx(stretch, rel=1e-6)
     # and the spring pulls particle 1 towards 2 (along +x): k e n, n = (x2 - x1) / r
     v1, v2 = O.bodies[i.id1].state, O.bodies[i.id2].state
-    k = i.phys.hourglassStiffness * (v1.mass / v1.rho) * (v2.mass / v2.rho) * i.geom.kernelValue / i.geom.distance**2
+    volumes = (v1.mass / v1.rho) * (v2.mass / v2.rho)
+    k = i.phys.hourglassStiffness * volumes * i.geom.kernelValue / i.geom.distance**2
     assert i.phys.force[0] == pytest.approx(k * stretch, rel=1e-3)
