@@ -275,7 +275,7 @@ bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const 
                                              const shared_ptr<Interaction>& I) {
     // SphStressEngine set this pair's geometry at the last step and sets it again at this
     // one, from this step's positions (removing the pair if it left the support).
-    if (!force && I->isReal() && static_cast<const SphGeom&>(*I->geom).leftToEngine(scene->iter)) return true;
+    if (!force && I->isReal() && SphGeom::leftToEngine(*I, scene->iter)) return true;
     const auto& p1 = static_cast<const SphParticle&>(*s1);
     const auto& p2 = static_cast<const SphParticle&>(*s2);
     const Vector3r rij = st1.pos - (st2.pos + shift2);
@@ -297,6 +297,9 @@ bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const 
     }
     if (force) I->functorCache.geomExists = true; // made real on request, even if cut before
     if (!I->geom) I->geom = shared_ptr<IGeom>(new SphGeom);
+    // No engine stamp, so that Law2 computes the kernel in this step: YADE's Interaction(id1,
+    // id2) leaves iterLastSeen as the memory was.
+    I->iterLastSeen = -1;
     auto& g = static_cast<SphGeom&>(*I->geom);
     g.rij = rij;
     g.distance = distance;
@@ -334,9 +337,9 @@ void Ip2_FracturingSphMat_FracturingSphMat_SphPhys::go(const shared_ptr<Material
 }
 
 // ---------------------------------------------------------------- Law2
-bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction*) {
+bool Law2_SphGeom_SphPhys_FracturingSph::go(shared_ptr<IGeom>& geom, shared_ptr<IPhys>& phys, Interaction* I) {
+    if (SphGeom::leftToEngine(*I, scene->iter)) return !SphGeom::erasePendingOn(*I); // left to SphStressEngine (Ig2)
     auto& g = static_cast<SphGeom&>(*geom);
-    if (g.leftToEngine(scene->iter)) return !g.erasePending; // left to SphStressEngine (Ig2)
     const auto& ph = static_cast<const SphPhys&>(*phys);
     if (g.severed || g.distance >= g.support) return false; // out of the kernel support, or cut: remove the pair
     const hmsph::Kernel kernel = ph.makeKernel();

@@ -421,6 +421,16 @@ public:
     ~SphGeom() override { SphPairLog::destroyed(this); }
     // SphStressEngine set the geometry at the iteration before `iter` (and sets it at `iter`).
     bool leftToEngine(long iter) const { return engineIter >= 0 && engineIter == iter - 1; }
+    // The same, as SphStressEngine also leaves it on the Interaction, where Ig2 and Law2 read
+    // it without loading the SphGeom: Interaction::iterLastSeen (hidden from Python and not
+    // saved), which the colliders that use it set to the iteration, >= 0, and YADE starts
+    // at -1, so that the stamp -2 - (2 iter + erase) is none of theirs. `erase`: the engine
+    // cut the pair at that iteration, and Law2 removes it (erasePending).
+    static long engineStamp(long iter, bool erase) { return -2 - (2 * iter + (erase ? 1 : 0)); }
+    static bool leftToEngine(const Interaction& I, long iter) {
+        return I.iterLastSeen <= -2 && ((-2 - I.iterLastSeen) >> 1) == iter - 1;
+    }
+    static bool erasePendingOn(const Interaction& I) { return ((-2 - I.iterLastSeen) & 1) != 0; }
     HMSPH_CLASS(
         SphGeom, IGeom,
         "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, current after every "

@@ -140,7 +140,7 @@ void SphStressEngine::collectPairs(int threads) {
             const bool left = g.leftToEngine(scene->iter);
             if (g.severed || (!left && g.distance >= g.support)) continue; // Law2 removed it
             auto& ph = static_cast<SphPhys&>(*I.phys);
-            Pair p = makePair(k1, k2, ph, g);
+            Pair p = makePair(k1, k2, I, ph, g);
             const bool cut = g.erasePending || !uncut(p);
             if (cut || !pairGeometry(p, kernel)) {
                 if (left) leaving[t].push_back({I.id1, I.id2});
@@ -225,8 +225,8 @@ void SphStressEngine::collectPairs(int threads) {
     }
 }
 
-SphStressEngine::Pair SphStressEngine::makePair(int k1, int k2, SphPhys& ph, SphGeom& g) {
-    Pair p{k1, k2, Vector3r::Zero(), &ph, &g, ph.smoothingLength, 0, 0, ph.kernel};
+SphStressEngine::Pair SphStressEngine::makePair(int k1, int k2, Interaction& I, SphPhys& ph, SphGeom& g) {
+    Pair p{k1, k2, Vector3r::Zero(), &ph, &g, &I, ph.smoothingLength, 0, 0, ph.kernel};
     p.soundSpeed = ph.soundSpeed;
     p.kernelAtSpacing = ph.kernelAtSpacing;
     p.alpha = ph.alpha;
@@ -359,6 +359,7 @@ void SphStressEngine::writeGeometry(const Pair& p) const {
     g.kernelValue = p.kernelValue;
     g.kernelGradient = p.gradient;
     g.engineIter = scene->iter;
+    p.interaction->iterLastSeen = SphGeom::engineStamp(scene->iter, p.cutNow); // cutNow: erasePending
 }
 
 // Resets the interactions of leaving_ (as InteractionContainer::requestErase does), and

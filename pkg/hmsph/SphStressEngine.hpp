@@ -109,13 +109,14 @@ private:
     struct Pair {
         int k1, k2; // k1 < 0: a pair dropped from the kept list (cut), no longer in the rows
         Vector3r gradient;
-        SphPhys* phys = nullptr;  // null for two virtual particles (no interaction)
-        SphGeom* geom = nullptr;  // null for two virtual particles
-        Real smoothingLength = 0; // the pair kernel's h (SphPhys)
-        Real distance = 0;        // |x_1 - x_2|
-        Real kernelValue = 0;     // W(distance)
-        int kernelType = 0;       // hmsph::KernelType (SphPhys)
-        bool cutNow = false;      // cut by a full fracture of this step (markCutPairs): no force
+        SphPhys* phys = nullptr;            // null for two virtual particles (no interaction)
+        SphGeom* geom = nullptr;            // null for two virtual particles
+        Interaction* interaction = nullptr; // null for two virtual particles
+        Real smoothingLength = 0;           // the pair kernel's h (SphPhys)
+        Real distance = 0;                  // |x_1 - x_2|
+        Real kernelValue = 0;               // W(distance)
+        int kernelType = 0;                 // hmsph::KernelType (SphPhys)
+        bool cutNow = false;                // cut by a full fracture of this step (markCutPairs): no force
         // What pairForce reads of the pair's SphPhys, copied when the list is collected, so
         // that the pair loop loads nothing from the scattered SphPhys but the hourglass
         // stretch of an intact pair (as Python may have set it): it only stores the force and
@@ -123,7 +124,7 @@ private:
         Real soundSpeed = 0, kernelAtSpacing = 0, alpha = 0, beta = 0, exponent = 0;
         Real hourglassStiffness = 0, hourglass = 0;
     };
-    static Pair makePair(int k1, int k2, SphPhys& ph, SphGeom& g);
+    static Pair makePair(int k1, int k2, Interaction& I, SphPhys& ph, SphGeom& g);
     // What pairForce reads of a pair's geometry (an SphGeom's members of the same names).
     struct PairGeometry {
         Vector3r rij;

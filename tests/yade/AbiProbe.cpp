@@ -209,6 +209,12 @@ public:
         I->functorCache.geomExists = exists;
         return true;
     }
+    static bool setIterLastSeen(int id1, int id2, long iter) {
+        const shared_ptr<Interaction>& I = currentScene().interactions->find(id1, id2);
+        if (!I) return false;
+        I->iterLastSeen = iter;
+        return true;
+    }
     static void addForce(int id, const Vector3r& f, const Vector3r& t) {
         Scene& s = currentScene();
         s.forces.addForce(id, f);
@@ -247,6 +253,7 @@ public:
         cls.def("writeBody", &writeBody).staticmethod("writeBody");
         cls.def("readInteraction", &readInteraction).staticmethod("readInteraction");
         cls.def("setGeomExists", &setGeomExists).staticmethod("setGeomExists");
+        cls.def("setIterLastSeen", &setIterLastSeen).staticmethod("setIterLastSeen");
         cls.def("addForce", &addForce).staticmethod("addForce");
         cls.def("getForce", &getForce).staticmethod("getForce");
         cls.def("readEngine", &readEngine).staticmethod("readEngine");

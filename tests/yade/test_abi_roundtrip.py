@@ -15,6 +15,8 @@ from yade.wrapper import (
     Ip2_FrictMat_FrictMat_FrictPhys,
     Law2_ScGeom_FrictPhys_CundallStrack,
     NewtonIntegrator,
+    PyRunner,
+    SpatialQuickSortCollider,
 )
 from yade.minieigenHP import Vector3
 
@@ -148,6 +150,31 @@ def test_geom_exists_is_the_flag_interaction_loop_reads():
     O.run(1, True)
     assert O.interactions[i, j].isReal is True
     assert Probe.setGeomExists(i, 99 if len(O.bodies) < 99 else 0, True) is False
+
+
+def test_iter_last_seen_is_the_stamp_yades_colliders_and_interaction_loop_use():
+    # SpatialQuickSortCollider stamps every pair whose bounds overlap with the iteration, and
+    # InteractionLoop passes by a candidate that is not real and was not stamped at this one.
+    (i, j), _ = two_spheres()
+    O.bodies[j].state.pos = (0.23, 0, 0)  # apart, bounds overlapping: a candidate, not real
+    O.bodies[j].state.blockedDOFs = O.bodies[i].state.blockedDOFs = "xyzXYZ"
+    collider = SpatialQuickSortCollider([Bo1_Sphere_Aabb(aabbEnlargeFactor=1.5)])
+    O.engines = O.engines[:1] + [collider] + O.engines[2:]
+    O.run(5, True)
+    assert O.interactions.has(i, j) and not O.interactions[i, j].isReal
+    assert Probe.readInteraction(i, j)["iterLastSeen"] == 4  # read at the declared offset
+    # written at the declared offset after the collider: InteractionLoop passes the pair by
+    # even once the spheres overlap
+    stamp = "import yade.wrapper; yade.wrapper.HmsphProbeEngine.setIterLastSeen(%d, %d, 3)" % (i, j)
+    runner = PyRunner(iterPeriod=1, command=stamp)
+    O.engines = O.engines[:2] + [runner] + O.engines[2:]
+    O.bodies[j].state.pos = (0.19, 0, 0)
+    O.run(2, True)
+    assert not O.interactions[i, j].isReal and Probe.readInteraction(i, j)["iterLastSeen"] == 3
+    runner.dead = True  # stamped by the collider alone: the contact is made
+    O.run(1, True)
+    assert O.interactions[i, j].isReal and Probe.readInteraction(i, j)["iterLastSeen"] == 7
+    assert Probe.setIterLastSeen(i, 99 if len(O.bodies) < 99 else 0, 1) is False
 
 
 def test_scene_and_engine_round_trip():

@@ -348,6 +348,15 @@ def test_the_engine_computes_the_pair_geometry_as_ig2_and_law2_and_gives_the_sam
         results.append((snapshot(), _pair_geometries(), e.nSevered))
         stamps = {i.geom.engineIter for i in O.interactions if i.isReal}
         assert stamps == ({O.iter - 1} if in_engine else {-1}), stamps
+        # the same stamp on the interactions, where Ig2 and Law2 read it (Interaction.iterLastSeen,
+        # hidden from Python: read by the ABI probe), -2 - (2 iter + 1 if the engine cut the pair)
+        probe = w.HmsphProbeEngine
+        seen = [probe.readInteraction(i.id1, i.id2)["iterLastSeen"] for i in O.interactions if i.isReal]
+        left = -2 - 2 * (O.iter - 1)
+        if in_engine:
+            assert set(seen) <= {left, left - 1} and seen.count(left) > 1000, sorted(set(seen))
+        else:
+            assert set(seen) == {-1}  # cleared by Ig2 (YADE leaves it uninitialised)
     (ig2, geom_ig2, cut_ig2), (engine, geom_engine, cut_engine) = results
     for key in ("pos", "vel", "stress", "crack"):
         assert np.array_equal(engine[key], ig2[key]), (key, relative_difference(engine[key], ig2[key]))
