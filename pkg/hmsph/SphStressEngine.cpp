@@ -116,7 +116,15 @@ void SphStressEngine::collectPairs(int threads) {
     // cut go to leaving_ if InteractionLoop did not remove them.
     const long nIntrs = intrs.size();
     const int chunks = std::max(1, std::min<int>(threads, int(nIntrs / 10000) + 1));
-    chunks_.resize(chunks);
+    // The chunks' lists and, last, the virtual pairs' list, refilled below: kept with their
+    // capacity (the virtual pairs are some 40 % of a bar's; allocated anew at every
+    // collection, their list cost most of its time in page faults).
+    if (int(chunks_.size()) != chunks + 1) {
+        std::vector<Pair> virtualList;
+        if (!chunks_.empty()) virtualList.swap(chunks_.back());
+        chunks_.resize(chunks + 1);
+        chunks_[chunks].swap(virtualList);
+    }
     std::vector<long> wrongGeom(chunks, -1);
     std::vector<std::vector<std::pair<int, int>>> leaving(chunks);
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
@@ -154,12 +162,12 @@ void SphStressEngine::collectPairs(int threads) {
     for (long i : wrongGeom) {
         if (i < 0) continue;
         const Interaction& I = *intrs[i];
+        mustCollect_ = true; // the list is not whole
         throw std::runtime_error("SphStressEngine: the pair #" + std::to_string(I.id1) + "+#" + std::to_string(I.id2) +
                                  " has a " + I.geom->getClassName() +
                                  " geometry; SPH particles interact through Ig2_SphParticle_SphParticle_SphGeom only");
     }
     // The pairs of two virtual particles as one more chunk.
-    chunks_.resize(chunks + 1);
     chunks_[chunks].clear();
     for (const Pair& p : virtualPairs_) {
         if (uncut(p)) chunks_[chunks].push_back(p);
