@@ -200,10 +200,14 @@ void SphStressEngine::collectPairs(int threads) {
     }
     for (long k = 0; k < n; ++k) rowStart_[k + 1] += rowStart_[k];
     std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
-    for (const auto& c : chunks_) {
-        for (const Pair& q : c) {
-            neighbours_[fill[q.k1]++] = {q.k2, q.gradient};
-            neighbours_[fill[q.k2]++] = {q.k1, -q.gradient};
+    if (2 * nPairs > std::numeric_limits<int>::max())
+        throw std::runtime_error("SphStressEngine: " + std::to_string(nPairs) + " pairs, more than it can index");
+    for (int t = 0; t < lists; ++t) {
+        for (size_t q = 0; q < chunks_[t].size(); ++q) {
+            const Pair& p = chunks_[t][q];
+            const int i = offset[t] + q;
+            neighbours_[fill[p.k1]++] = {p.k2, 2 * i, p.gradient};
+            neighbours_[fill[p.k2]++] = {p.k1, 2 * i + 1, -p.gradient};
         }
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
@@ -215,20 +219,18 @@ void SphStressEngine::collectPairs(int threads) {
     lastKeys_.resize(nPairs);
     slots_.resize(2 * nPairs);
     entryPair_.resize(2 * nPairs);
-    auto slotOf = [&](int row, int k) {
-        const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowEnd_[row];
-        return long(std::lower_bound(first, last, Neighbour{k, Vector3r::Zero()}) - neighbours_.begin());
-    };
+    // Each entry carries its pair through the sort: the slots without a search.
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long e = 0; e < 2 * nPairs; ++e) {
+        const long code = neighbours_[e].pairEntry;
+        entryPair_[e] = code;
+        slots_[code] = e;
+    }
 #pragma omp parallel for schedule(static, 1) num_threads(chunks)
     for (int t = 0; t < lists; ++t) {
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             const Pair& p = chunks_[t][q];
-            const long i = offset[t] + q;
-            lastKeys_[i] = {p.k1, p.k2};
-            slots_[2 * i] = slotOf(p.k1, p.k2);
-            slots_[2 * i + 1] = slotOf(p.k2, p.k1);
-            entryPair_[slots_[2 * i]] = 2 * i;
-            entryPair_[slots_[2 * i + 1]] = 2 * i + 1;
+            lastKeys_[offset[t] + q] = {p.k1, p.k2};
         }
     }
 }
@@ -286,7 +288,7 @@ bool SphStressEngine::dropCutPairs(std::vector<const void*>& destroyed) {
 
 long SphStressEngine::listedPair(int row, int k) const {
     const auto first = neighbours_.begin() + rowStart_[row], last = neighbours_.begin() + rowEnd_[row];
-    const auto at = std::lower_bound(first, last, Neighbour{k, Vector3r::Zero()});
+    const auto at = std::lower_bound(first, last, Neighbour{k, 0, Vector3r::Zero()});
     return at == last || at->k != k ? -1 : entryPair_[at - neighbours_.begin()] / 2;
 }
 

@@ -101,6 +101,7 @@ private:
     // ends before the next one starts once pairs were dropped from the kept list.
     struct Neighbour {
         int k;             // index of the neighbour in particles_
+        int pairEntry;     // 2 x its pair's index + (0 in k1's row, 1 in k2's), as the rows were built
         Vector3r gradient; // grad_i W_ij, as seen from the row's particle
         bool operator<(const Neighbour& o) const { return k < o.k; }
     };
@@ -234,8 +235,10 @@ private:
         }
     }
     void fillEntries(const Pair& p, const long* slots) {
-        neighbours_[slots[0]] = {p.k2, p.gradient};
-        neighbours_[slots[1]] = {p.k1, -p.gradient};
+        neighbours_[slots[0]].k = p.k2;
+        neighbours_[slots[0]].gradient = p.gradient;
+        neighbours_[slots[1]].k = p.k1;
+        neighbours_[slots[1]].gradient = -p.gradient;
     }
     void markCutPairs();
     bool dropCutPairs(std::vector<const void*>& destroyed);
