@@ -202,10 +202,12 @@ void SphStressEngine::collectPairs(int threads) {
     std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
     if (2 * nPairs > std::numeric_limits<int>::max())
         throw std::runtime_error("SphStressEngine: " + std::to_string(nPairs) + " pairs, more than it can index");
+    lastKeys_.resize(nPairs);
     for (int t = 0; t < lists; ++t) {
         for (size_t q = 0; q < chunks_[t].size(); ++q) {
             const Pair& p = chunks_[t][q];
             const int i = offset[t] + q;
+            lastKeys_[i] = {p.k1, p.k2};
             neighbours_[fill[p.k1]++] = {p.k2, 2 * i, p.gradient};
             neighbours_[fill[p.k2]++] = {p.k1, 2 * i + 1, -p.gradient};
         }
@@ -216,7 +218,6 @@ void SphStressEngine::collectPairs(int threads) {
     for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowStart_[k + 1]);
     rowEnd_.assign(rowStart_.begin() + 1, rowStart_.end());
     rowsCompact_ = true;
-    lastKeys_.resize(nPairs);
     slots_.resize(2 * nPairs);
     entryPair_.resize(2 * nPairs);
     // Each entry carries its pair through the sort: the slots without a search.
@@ -225,13 +226,6 @@ void SphStressEngine::collectPairs(int threads) {
         const long code = neighbours_[e].pairEntry;
         entryPair_[e] = code;
         slots_[code] = e;
-    }
-#pragma omp parallel for schedule(static, 1) num_threads(chunks)
-    for (int t = 0; t < lists; ++t) {
-        for (size_t q = 0; q < chunks_[t].size(); ++q) {
-            const Pair& p = chunks_[t][q];
-            lastKeys_[offset[t] + q] = {p.k1, p.k2};
-        }
     }
 }
 
