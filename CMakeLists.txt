@@ -9,6 +9,21 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Link-time optimisation lets the pair loops of the plugin inline the physics core's small
+# functions (the pair force, the viscosity, the artificial-stress factor). The results are
+# the same bits: x86-64's baseline has no fused multiply-add to contract into, and GCC
+# reorders no floating-point operation without -ffast-math.
+option(HMSPH_LTO "Link-time optimisation (interprocedural), if the compiler supports it" ON)
+if(HMSPH_LTO)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT _hmsph_ipo OUTPUT _hmsph_ipo_why LANGUAGES CXX)
+  if(_hmsph_ipo)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  else()
+    message(STATUS "hmsph: no link-time optimisation (${_hmsph_ipo_why})")
+  endif()
+endif()
+
 option(HMSPH_BUILD_PLUGIN "Build the YADE plugin libhmsph.so (needs Debian's yade 2023.02a)" ON)
 option(HMSPH_BUILD_TESTS "Build the C++ unit tests" ON)
 option(HMSPH_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)

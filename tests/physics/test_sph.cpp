@@ -211,7 +211,9 @@ TEST(CorrectedPairForce, WorkOfTheForcesIsMinusTheStressPowerOfTheCorrectedGradi
                 A += quadratic_moment_term(V, w.gradient(x[i] - x[j]), x[j] - x[i]);
             }
             B[i] = correction_matrix(M);
-            if (second_order) ASSERT_TRUE(quadratic_correction_rows(A, w.smoothing_length(), R[i]));
+            if (second_order) {
+                ASSERT_TRUE(quadratic_correction_rows(A, w.smoothing_length(), R[i]));
+            }
         }
         // the weight of neighbour j in particle i's gradient
         auto weight = [&](size_t i, size_t j) -> Vector3 {
