@@ -564,7 +564,7 @@ public:
     // The hourglass spring's stretch (SphPhys.hourglass) advances by dt with the pair's
     // non-affine stretch rate, from the states' velocity gradients (of this step).
     // A side is a FracturingSphState or anything with the same members read here (rho,
-    // mass, stress, artificialStress, velGrad, maxDamage, isBoundary): SphStressEngine
+    // mass, volume(), stress, artificialStress, velGrad, maxDamage, isBoundary): SphStressEngine
     // passes a contiguous copy of them. The geometry g is an SphGeom or anything with its
     // members rij, distance, kernelValue and kernelGradient: SphStressEngine passes its own
     // copy of the pair's, which it also writes to the SphGeom. The pair's constants ph are
@@ -597,8 +597,8 @@ Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const Geometry& g, Phys& 
     // The stress part in the corrected form, consistent with the corrected velocity gradients
     // of SphStressEngine (the weights of this step).
     const Vector3r f =
-        hmsph::corrected_pair_force(s1.mass, s2.mass, s1.mass / s1.rho, s2.mass / s2.rho, s1.stress, s2.stress, g12,
-                                    g21, s1.artificialStress, s2.artificialStress, fn, viscosity, g.kernelGradient);
+        hmsph::corrected_pair_force(s1.mass, s2.mass, s1.volume(), s2.volume(), s1.stress, s2.stress, g12, g21,
+                                    s1.artificialStress, s2.artificialStress, fn, viscosity, g.kernelGradient);
     if (!(ph.hourglassStiffness > 0) || !intactPair(s1, s2) || !(g.distance > 0)) {
         ph.hourglass = 0;
         return f;
@@ -607,8 +607,7 @@ Vector3r Law2_SphGeom_SphPhys_FracturingSph::pairForce(const Geometry& g, Phys& 
     const Vector3r n = -g.rij / g.distance;
     const Vector3r nonAffine = -v12 - 0.5 * (s1.velGrad + s2.velGrad) * (-g.rij);
     ph.hourglass += nonAffine.dot(n) * dt;
-    const Real k =
-        ph.hourglassStiffness * (s1.mass / s1.rho) * (s2.mass / s2.rho) * g.kernelValue / (g.distance * g.distance);
+    const Real k = ph.hourglassStiffness * s1.volume() * s2.volume() * g.kernelValue / (g.distance * g.distance);
     return f + k * ph.hourglass * n; // a stretched pair pulls particle 1 towards 2
 }
 

@@ -183,11 +183,14 @@ private:
     struct ForceSide {
         Matrix3r stress, artificialStress, velGrad, correction;
         Real mass, rho, maxDamage;
+        Real volumeNow; // mass / rho, divided once per particle, not in each of its pairs
         bool isBoundary;
+        Real volume() const { return volumeNow; } // as FracturingSphState::volume()
     };
     std::vector<ForceSide> sides_; // this step's, written as updateParticles finishes each particle
     static ForceSide forceSide(const FracturingSphState& s) {
-        return {s.stress, s.artificialStress, s.velGrad, s.correction, s.mass, s.rho, s.maxDamage, s.isBoundary};
+        return {s.stress, s.artificialStress, s.velGrad,  s.correction, s.mass,
+                s.rho,    s.maxDamage,        s.volume(), s.isBoundary};
     }
     void collectPairs(int threads); // at most `threads` OpenMP threads
     // Pairs of two virtual particles are no YADE interactions (Ig2 does not make them):
