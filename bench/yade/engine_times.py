@@ -84,19 +84,21 @@ def main(argv):
     for e in O.engines:
         e.execTime = 0
     stress = next(e for e in O.engines if e.__class__.__name__ == "SphStressEngine")
-    collections = stress.nPairCollections
+    collections, added = stress.nPairCollections, stress.nPairsAdded
     start = time.time()
     O.run(o.last - o.first, True)
     wall = time.time() - start
     n = o.last - o.first
     collections = stress.nPairCollections - collections
+    added = stress.nPairsAdded - added
     engines = {(e.label or e.__class__.__name__): e.execTime / 1e6 / n for e in O.engines}
     for name, ms in engines.items():
         print(f"{name:<24s} {ms:8.2f} ms/step")
     total = sum(engines.values())
     print(f"{'sum':<24s} {total:8.2f} ms/step; wall {wall * 1e3 / n:.2f} ms/step; "
           f"{len(O.interactions)} interactions, {len(O.bodies)} bodies")
-    print(f"pair list collected anew in {collections} of the {n} steps (kept in the others)")
+    print(f"pair list collected anew in {collections} of the {n} steps (kept in the others); "
+          f"{added} pairs made added to the kept list")
     kinds = interaction_kinds(O)
     print("interactions at the end: {real} real, {cut} cut within the support, {other} other within it, "
           "{beyond} beyond it".format(**kinds))
@@ -106,7 +108,8 @@ def main(argv):
                       "threads": o.threads, "steps": [o.first, o.last], "bar": o.bar, "ms_per_step": engines,
                       "sum_ms_per_step": total, "wall_ms_per_step": wall * 1e3 / n,
                       "interactions": len(O.interactions), "bodies": len(O.bodies),
-                      "interaction_kinds": kinds, "pair_collections": collections}
+                      "interaction_kinds": kinds, "pair_collections": collections,
+                      "pairs_added": added}
             json.dump(record, f, indent=1)
 
 

@@ -232,15 +232,36 @@ inline const FracturingSphState* sphState(const State& s) {
 
 // ---------------------------------------------------------------- SphPairLog
 namespace {
-struct DestructionLog {
+// Entries first, first + 1, ...: about the last million of them.
+template <class Entry>
+struct EventLog {
     std::mutex mutex;
-    std::vector<const void*> addresses; // destructions first, first + 1, ...
+    std::vector<Entry> entries;
     unsigned long first = 0;
     static constexpr size_t kCapacity = 1 << 20;
+    void add(const Entry& e) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (entries.size() == kCapacity) {
+            first += entries.size();
+            entries.clear();
+        }
+        entries.push_back(e);
+    }
+    bool since(unsigned long from, std::vector<Entry>& out, unsigned long& now) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        now = first + entries.size();
+        if (from < first || from > now) return false;
+        out.insert(out.end(), entries.begin() + (from - first), entries.end());
+        return true;
+    }
 };
 // Never destroyed: SphGeoms and SphPhys may outlive every other static object at exit.
-DestructionLog& destructionLog() {
-    static DestructionLog* log = new DestructionLog;
+EventLog<const void*>& destructionLog() {
+    static auto* log = new EventLog<const void*>;
+    return *log;
+}
+EventLog<std::pair<int, int>>& madeLog() {
+    static auto* log = new EventLog<std::pair<int, int>>;
     return *log;
 }
 } // namespace
@@ -251,22 +272,19 @@ std::atomic<unsigned long>& SphPairLog::made() {
 }
 
 void SphPairLog::destroyed(const void* object) {
-    DestructionLog& log = destructionLog();
-    const std::lock_guard<std::mutex> lock(log.mutex);
-    if (log.addresses.size() == DestructionLog::kCapacity) {
-        log.first += log.addresses.size();
-        log.addresses.clear();
-    }
-    log.addresses.push_back(object);
+    destructionLog().add(object);
 }
 
 bool SphPairLog::destroyedSince(unsigned long since, std::vector<const void*>& out, unsigned long& now) {
-    DestructionLog& log = destructionLog();
-    const std::lock_guard<std::mutex> lock(log.mutex);
-    now = log.first + log.addresses.size();
-    if (since < log.first || since > now) return false;
-    out.insert(out.end(), log.addresses.begin() + (since - log.first), log.addresses.end());
-    return true;
+    return destructionLog().since(since, out, now);
+}
+
+void SphPairLog::madeByIg2(int id1, int id2) {
+    madeLog().add({id1, id2});
+}
+
+bool SphPairLog::madeByIg2Since(unsigned long since, std::vector<std::pair<int, int>>& out, unsigned long& now) {
+    return madeLog().since(since, out, now);
 }
 
 // ---------------------------------------------------------------- Ig2
@@ -296,7 +314,10 @@ bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const 
         return false;
     }
     if (force) I->functorCache.geomExists = true; // made real on request, even if cut before
-    if (!I->geom) I->geom = shared_ptr<IGeom>(new SphGeom);
+    if (!I->geom) {
+        I->geom = shared_ptr<IGeom>(new SphGeom);
+        SphPairLog::madeByIg2(I->id1, I->id2);
+    }
     // No engine stamp, so that Law2 computes the kernel in this step: YADE's Interaction(id1,
     // id2) leaves iterLastSeen as the memory was.
     I->iterLastSeen = -1;

@@ -401,6 +401,10 @@ struct SphPairLog {
     // `out` and sets `now` to the number of destructions so far. False (and `out` as it
     // was) if the log no longer holds them all: it keeps about the last million.
     static bool destroyedSince(unsigned long since, std::vector<const void*>& out, unsigned long& now);
+    // The pairs Ig2 gave an SphGeom, by their body ids, as a log of the same kind:
+    // SphStressEngine adds them to its kept list instead of collecting it again.
+    static void madeByIg2(int id1, int id2);
+    static bool madeByIg2Since(unsigned long since, std::vector<std::pair<int, int>>& out, unsigned long& now);
 };
 
 class SphGeom : public IGeom {

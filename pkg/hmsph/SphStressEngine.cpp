@@ -90,22 +90,26 @@ void SphStressEngine::collectPairs(int threads) {
             std::count_if(virtualPairs_.begin(), virtualPairs_.end(), [&](const Pair& p) { return uncut(p); });
         virtualSevered_ = virtualSevered;
     }
-    // The kept list, less the pairs cut since, if no pair was made and the pairs destroyed
-    // are those (most steps: none was).
+    // The kept list, less the pairs cut since, if the pairs destroyed are those (most steps:
+    // none was), and with the pairs made since, if Ig2 made them all (an SphGeom and an
+    // SphPhys each) and their rows have room.
     const unsigned long made = SphPairLog::made().load();
     std::vector<const void*> destroyed;
     const bool logged = SphPairLog::destroyedSince(destructions_, destroyed, destructions_);
-    const bool keep = keepPairs && !particlesChanged_ && !moved && !severedChanged_ && !mustCollect_ &&
-                      !chunks_.empty() && made == pairsMade_ && logged && dropCutPairs(destroyed);
+    std::vector<std::pair<int, int>> added;
+    const bool madeLogged = SphPairLog::madeByIg2Since(madeLogged_, added, madeLogged_);
+    bool keep = keepPairs && !particlesChanged_ && !moved && !severedChanged_ && !mustCollect_ && !chunks_.empty() &&
+                logged && madeLogged && made - pairsMade_ == 2 * added.size() && dropCutPairs(destroyed);
+    if (keep && !added.empty()) keep = addPairs(added);
     cutPairs_.clear();
     leaving_.clear();
     mustCollect_ = false;
+    pairsMade_ = made;
     if (keep) {
         refreshPairs(threads);
         eraseLeaving();
         return;
     }
-    pairsMade_ = made;
     virtualLive_ = uncutVirtual_;
     ++nPairCollections;
     // One pass over the interactions (scattered in memory) copies what the rows need into
@@ -119,11 +123,12 @@ void SphStressEngine::collectPairs(int threads) {
     // The chunks' lists and, last, the virtual pairs' list, refilled below: kept with their
     // capacity (the virtual pairs are some 40 % of a bar's; allocated anew at every
     // collection, their list cost most of its time in page faults).
-    if (int(chunks_.size()) != chunks + 1) {
+    if (int(chunks_.size()) != chunks + 1 || virtualChunk_ != chunks) {
         std::vector<Pair> virtualList;
-        if (!chunks_.empty()) virtualList.swap(chunks_.back());
-        chunks_.resize(chunks + 1);
+        if (virtualChunk_ >= 0 && virtualChunk_ < int(chunks_.size())) virtualList.swap(chunks_[virtualChunk_]);
+        chunks_.resize(chunks + 1); // without the pairs added to the last list
         chunks_[chunks].swap(virtualList);
+        virtualChunk_ = chunks;
     }
     std::vector<long> wrongGeom(chunks, -1);
     std::vector<std::vector<std::pair<int, int>>> leaving(chunks);
@@ -186,11 +191,11 @@ void SphStressEngine::collectPairs(int threads) {
         for (size_t q = 0; same && q < chunks_[t].size(); ++q)
             same = chunks_[t][q].k1 == keys[q].first && chunks_[t][q].k2 == keys[q].second;
     }
-    neighbours_.resize(2 * nPairs);
     if (same) {
         fillRows(threads);
         return;
     }
+    // each row with room for kRowRoom entries more (addPairs)
     rowStart_.assign(n + 1, 0);
     for (const auto& c : chunks_) {
         for (const Pair& q : c) {
@@ -198,7 +203,8 @@ void SphStressEngine::collectPairs(int threads) {
             ++rowStart_[q.k2 + 1];
         }
     }
-    for (long k = 0; k < n; ++k) rowStart_[k + 1] += rowStart_[k];
+    for (long k = 0; k < n; ++k) rowStart_[k + 1] += rowStart_[k] + kRowRoom;
+    neighbours_.resize(rowStart_[n]);
     std::vector<long> fill(rowStart_.begin(), rowStart_.end() - 1);
     if (2 * nPairs > std::numeric_limits<int>::max())
         throw std::runtime_error("SphStressEngine: " + std::to_string(nPairs) + " pairs, more than it can index");
@@ -214,19 +220,79 @@ void SphStressEngine::collectPairs(int threads) {
     }
     // Rows in neighbour order: every sum over a particle's neighbours is then done in the
     // same order whatever the interaction list's order (threads, reloads).
+    rowEnd_ = fill;
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
-    for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowStart_[k + 1]);
-    rowEnd_.assign(rowStart_.begin() + 1, rowStart_.end());
+    for (long k = 0; k < n; ++k) std::sort(neighbours_.begin() + rowStart_[k], neighbours_.begin() + rowEnd_[k]);
     rowsCompact_ = true;
     slots_.resize(2 * nPairs);
-    entryPair_.resize(2 * nPairs);
+    entryPair_.assign(neighbours_.size(), -1);
     // Each entry carries its pair through the sort: the slots without a search.
 #pragma omp parallel for schedule(static) num_threads(threads)
-    for (long e = 0; e < 2 * nPairs; ++e) {
-        const long code = neighbours_[e].pairEntry;
-        entryPair_[e] = code;
-        slots_[code] = e;
+    for (long k = 0; k < n; ++k) {
+        for (long e = rowStart_[k]; e < rowEnd_[k]; ++e) {
+            const long code = neighbours_[e].pairEntry;
+            entryPair_[e] = code;
+            slots_[code] = e;
+        }
     }
+}
+
+// Adds the pairs that Ig2 made since the list was checked (`added`, body ids) to the kept
+// list, as a collection would list them (the same filters, the geometry at this step's
+// positions), at its end, and their entries to the rows, in neighbour order: every sum
+// over a row is then the one a collection gives. False, with nothing changed, if a pair
+// is not found as a real interaction with an SphGeom, is listed already, or would not fit
+// in its rows' room (kRowRoom): the list is then collected again.
+bool SphStressEngine::addPairs(std::vector<std::pair<int, int>>& added) {
+    static const int geomIndex = SphGeom().getClassIndex();
+    std::sort(added.begin(), added.end());
+    added.erase(std::unique(added.begin(), added.end()), added.end());
+    hmsph::Kernel kernel(hmsph::KernelType::CubicSpline, 1);
+    std::vector<Pair> pairs;
+    std::vector<int> rows; // k1 and k2 of each, for the room they need
+    const long nBodies = particleOf_.size();
+    for (const auto& ids : added) {
+        if (ids.first < 0 || ids.second < 0 || ids.first >= nBodies || ids.second >= nBodies) return false;
+        const shared_ptr<Interaction>& found = scene->interactions->find(ids.first, ids.second);
+        if (!found || !found->isReal() || found->geom->getClassIndex() != geomIndex) return false;
+        Interaction& I = *found;
+        const int k1 = particleOf_[I.id1], k2 = particleOf_[I.id2];
+        if (k1 < 0 || k2 < 0) continue;
+        if (particles_[k1].state->isBoundary && particles_[k2].state->isBoundary) continue;
+        auto& g = static_cast<SphGeom&>(*I.geom);
+        if (g.severed || g.distance >= g.support) continue; // Law2 removed it
+        Pair p = makePair(k1, k2, I, static_cast<SphPhys&>(*I.phys), g);
+        if (g.erasePending || !uncut(p) || !pairGeometry(p, kernel)) continue;
+        if (listedPair(k1, k2) >= 0) return false;
+        pairs.push_back(p);
+        rows.push_back(k1);
+        rows.push_back(k2);
+    }
+    std::sort(rows.begin(), rows.end());
+    for (size_t a = 0; a < rows.size();) {
+        size_t b = a;
+        while (b < rows.size() && rows[b] == rows[a]) ++b;
+        if (rowEnd_[rows[a]] + long(b - a) > rowStart_[rows[a] + 1]) return false;
+        a = b;
+    }
+    if (pairs.empty()) return true;
+    if (2 * (chunkOffset_.back() + long(pairs.size())) > std::numeric_limits<int>::max()) return false;
+    if (int(chunks_.size()) == virtualChunk_ + 1) {
+        chunks_.emplace_back();
+        chunkOffset_.push_back(chunkOffset_.back());
+    }
+    auto& list = chunks_.back();
+    for (const Pair& p : pairs) {
+        const long i = chunkOffset_.back();
+        list.push_back(p);
+        ++chunkOffset_.back();
+        slots_.resize(2 * (i + 1));
+        insertEntry(p.k1, {p.k2, int(2 * i), p.gradient});
+        insertEntry(p.k2, {p.k1, int(2 * i + 1), -p.gradient});
+    }
+    nPairsAdded += pairs.size();
+    rowsCompact_ = false; // not the rows that a collection of the same pairs sorted
+    return true;
 }
 
 SphStressEngine::Pair SphStressEngine::makePair(int k1, int k2, Interaction& I, SphPhys& ph, SphGeom& g) {
@@ -289,6 +355,20 @@ long SphStressEngine::listedPair(int row, int k) const {
 SphStressEngine::Pair& SphStressEngine::pairAt(long i) {
     const long t = std::upper_bound(chunkOffset_.begin(), chunkOffset_.end(), i) - chunkOffset_.begin() - 1;
     return chunks_[t][i - chunkOffset_[t]];
+}
+
+void SphStressEngine::insertEntry(int row, const Neighbour& entry) {
+    const long first = rowStart_[row], last = rowEnd_[row]++;
+    const long at =
+        std::lower_bound(neighbours_.begin() + first, neighbours_.begin() + last, entry) - neighbours_.begin();
+    for (long e = last; e > at; --e) {
+        neighbours_[e] = neighbours_[e - 1];
+        entryPair_[e] = entryPair_[e - 1];
+        slots_[entryPair_[e]] = e;
+    }
+    neighbours_[at] = entry;
+    entryPair_[at] = entry.pairEntry;
+    slots_[entry.pairEntry] = at;
 }
 
 // Removes entry `entry` from row `row`: the entries after it move up by one.

@@ -18,6 +18,7 @@ public:
     bool keepPairs = true;           // keep the pair list from step to step (False: collect it every step)
     bool geometryInEngine = true;    // compute the pairs' geometry here (False: leave it to Ig2 and Law2)
     long nPairCollections = 0;       // steps that collected the pair list from the interactions
+    long nPairsAdded = 0;            // pairs made by Ig2 that were added to the kept list
     // statistics of the last step (read-only)
     long nParticles = 0, nCracked = 0, nActiveCracks = 0, nFullyFractured = 0;
     long nInitiations = 0, nFullFractures = 0, nSevered = 0, nSolverFailures = 0; // cumulative
@@ -51,10 +52,12 @@ public:
         v(&SphStressEngine::maxSpeed, "maxSpeed",
           "Speed above which the run is stopped as unstable [m/s]; 0: 10 x the largest p-wave speed of the materials.");
         v(&SphStressEngine::keepPairs, "keepPairs",
-          "Keep the list of pairs from step to step while no SPH pair is made, dropping from it the pairs that full "
-          "fractures cut and those that leave the support, instead of collecting it from the interactions every step "
-          "(False). The results are the same bit for bit; False is slower where pairs are cut, and is there to "
-          "check that.");
+          "Keep the list of pairs from step to step, dropping from it the pairs that full fractures cut and those "
+          "that leave the support and adding the pairs that Ig2 made (nPairsAdded), instead of collecting it from "
+          "the interactions every step (False). It is collected again where that cannot be done: the particles "
+          "changed, an SphGeom or SphPhys was made or destroyed other than by those events, or a row has no room "
+          "for the pairs made. The results are the same bit for bit; False is slower where pairs are cut or made, "
+          "and is there to check that.");
         v(&SphStressEngine::geometryInEngine, "geometryInEngine",
           "Compute each pair's geometry (pair vector, distance, kernel value and gradient) here, from this step's "
           "positions and in the pair list's contiguous arrays, write it to its SphGeom, and remove the pairs that left "
@@ -66,6 +69,10 @@ public:
         v(&SphStressEngine::nPairCollections, "nPairCollections",
           "Steps at which the pair list was collected from the interactions, since the engine was made or loaded "
           "(at the others it was kept).",
+          ReadOnly | NoSave);
+        v(&SphStressEngine::nPairsAdded, "nPairsAdded",
+          "Pairs that Ig2_SphParticle_SphParticle_SphGeom made and that were added to the kept pair list (and to its "
+          "rows, in neighbour order) without collecting the list again, since the engine was made or loaded.",
           ReadOnly | NoSave);
         v(&SphStressEngine::nParticles, "nParticles", "SPH particles (real and virtual) at the last step.",
           ReadOnly | NoSave);
@@ -98,7 +105,8 @@ private:
     bool particlesChanged_ = true;        // particles_ differs from lastParticles_
     // This step's pairs within the kernel support, as compressed rows: the neighbours
     // of particle k are neighbours_[rowStart_[k] .. rowEnd_[k]), in neighbour order. A row
-    // ends before the next one starts once pairs were dropped from the kept list.
+    // is collected with room for kRowRoom more entries after it, for pairs made later, and
+    // ends further before the next one starts once pairs were dropped from the kept list.
     struct Neighbour {
         int k;             // index of the neighbour in particles_
         int pairEntry;     // 2 x its pair's index + (0 in k1's row, 1 in k2's), as the rows were built
@@ -160,9 +168,12 @@ private:
     // force of that pair on k (written through the pair's slots, then summed along the row
     // in sequence). The entries of pairs of two virtual particles are not written.
     std::vector<Vector3r> pairForces_;
-    std::vector<Vector3r> particleForces_;  // each particle's sum of them (particles_ order)
-    std::vector<std::vector<Pair>> chunks_; // this step's pairs, one list per chunk of the interactions
-    std::vector<long> chunkOffset_;         // pair q of chunk t is pair chunkOffset_[t] + q of the list
+    std::vector<Vector3r> particleForces_; // each particle's sum of them (particles_ order)
+    // This step's pairs: one list per chunk of the interactions, then the pairs of two
+    // virtual particles (chunk virtualChunk_), then those added since the list was collected.
+    std::vector<std::vector<Pair>> chunks_;
+    int virtualChunk_ = -1;
+    std::vector<long> chunkOffset_; // pair q of chunk t is pair chunkOffset_[t] + q of the list
     // The pairs (k1, k2) of the last step, in the interaction list's order, and where their
     // two entries went in the sorted rows: while the list does not change (most steps), the
     // rows are filled through these slots, without sorting.
@@ -204,14 +215,18 @@ private:
         Real smoothingLength;
     };
     // The pair list of the last step is kept (only the kernel gradients are read again)
-    // while the particles stay the same, no SphGeom or SphPhys was made (SphPairLog) and
-    // the virtual pairs that are not cut stay the same. Pairs cut by a full fracture are
-    // then dropped from it (dropCutPairs) when every SphGeom and SphPhys destroyed since
-    // is one of theirs; otherwise it is collected again from the interactions.
-    unsigned long pairsMade_ = 0;               // SphPairLog::made() when the list was collected
+    // while the particles stay the same, every SphGeom and SphPhys made since is one of a
+    // pair Ig2 made (SphPairLog), and the virtual pairs that are not cut stay the same.
+    // Pairs cut by a full fracture are then dropped from it (dropCutPairs) when every SphGeom
+    // and SphPhys destroyed since is one of theirs, and the pairs made are added to it
+    // (addPairs) where their rows have room; otherwise it is collected again from the
+    // interactions.
+    static constexpr long kRowRoom = 2;
+    unsigned long pairsMade_ = 0;               // SphPairLog::made() when the list was last checked
+    unsigned long madeLogged_ = 0;              // SphPairLog's pairs made by Ig2 when last checked
     unsigned long destructions_ = 0;            // SphPairLog's destructions when it was last checked
     long virtualLive_ = 0;                      // the virtual pairs in the list (not dropped)
-    bool rowsCompact_ = false;                  // no pair dropped since the rows were sorted
+    bool rowsCompact_ = false;                  // no pair dropped or added since the rows were sorted
     std::vector<std::pair<int, int>> cutPairs_; // (k1, k2) cut by the full fractures since
     long uncutVirtual_ = -1;                    // the virtual pairs not cut (-1: not counted yet)
     long virtualSevered_ = 0;                   // the virtual particles' cut pairs when they were counted
@@ -223,13 +238,14 @@ private:
     void fillRows(int threads);
     // Calls f(t, i, pair, slots) for every pair of the list that is not dropped: t its
     // chunk, i its index in the list, slots those of its entries in the rows of k1 and k2.
-    // The chunks run in parallel. withVirtual false: not the last chunk, the pairs of two
+    // The chunks run in parallel. withVirtual false: not the chunk of the pairs of two
     // virtual particles.
     template <class F>
     void forEachPair(int threads, F&& f, bool withVirtual = true) {
-        const int lists = chunks_.size() - (withVirtual || chunks_.empty() ? 0 : 1);
+        const int lists = chunks_.size();
 #pragma omp parallel for schedule(static, 1) num_threads(chunkThreads(threads))
         for (int t = 0; t < lists; ++t) {
+            if (!withVirtual && t == virtualChunk_) continue;
             const long* slot = slots_.data() + 2 * chunkOffset_[t];
             for (size_t q = 0; q < chunks_[t].size(); ++q) {
                 Pair& p = chunks_[t][q];
@@ -245,13 +261,15 @@ private:
     }
     void markCutPairs();
     bool dropCutPairs(std::vector<const void*>& destroyed);
+    bool addPairs(std::vector<std::pair<int, int>>& added);
     void dropEntry(long entry, int row);
-    long listedPair(int row, int k) const; // index in the list of the pair of particles row and k, or -1
-    Pair& pairAt(long i);                  // pair i of the list
+    void insertEntry(int row, const Neighbour& entry); // in neighbour order; the row must have room
+    long listedPair(int row, int k) const;             // index in the list of the pair of particles row and k, or -1
+    Pair& pairAt(long i);                              // pair i of the list
     // Threads of the loops over the chunks of the pair list: one per chunk of the
-    // interactions (the last list, the virtual pairs, goes to one of them).
+    // interactions (the lists of the virtual pairs and of the pairs added go to some of them).
     int chunkThreads(int threads) const {
-        return std::max(1, std::min(threads, int(chunks_.size()) - 1));
+        return std::max(1, std::min(threads, virtualChunk_));
     }
     std::vector<VirtualParticle> virtualParticles_; // the virtual particles the list was found for
     std::vector<Pair> virtualPairs_;                // all their pairs, cut ones included

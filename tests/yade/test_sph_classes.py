@@ -311,7 +311,7 @@ def _pair_geometries():
     return out
 
 
-def _flying_apart(in_engine):
+def _flying_apart(in_engine, keep=True):
     """A block of soft particles flying apart, then drawn together again (damped): its pairs
     leave the support one after the other, and some are made again."""
     O.reset()
@@ -323,6 +323,7 @@ def _flying_apart(in_engine):
             e.dead = True
     O.dt = 1e-4
     stress_engine().geometryInEngine = in_engine
+    stress_engine().keepPairs = keep
     for b in ids.values():
         x = np.array(O.bodies[b].state.pos) - 0.004
         O.bodies[b].state.vel = tuple(200.0 * x)  # 0.4 m/s between neighbours, outwards
@@ -369,6 +370,32 @@ def test_the_engine_computes_the_pair_geometry_as_ig2_and_law2_and_gives_the_sam
     for key in ("pos", "vel", "stress"):
         assert np.array_equal(s_engine[key], s_ig2[key]), key
     assert g_engine == g_ig2
+
+
+def test_pairs_made_while_the_list_is_kept_are_added_to_it_and_give_the_run_that_collects_it():
+    # The block drawn together again makes pairs anew. SphStressEngine adds them to its kept
+    # list, and their entries to the rows in neighbour order, instead of collecting the list
+    # again: the run is the same bit for bit as one that collects the list at every step.
+    results = []
+    for keep in (False, True):
+        counts, snap, geometries = _flying_apart(True, keep)
+        e = stress_engine()
+        results.append((counts, snap, geometries, e.nPairCollections, e.nPairsAdded))
+    (c_every, s_every, g_every, n_every, added_every), (c_kept, s_kept, g_kept, n_kept, added_kept) = results
+    assert c_kept == c_every
+    for key in ("pos", "vel", "stress"):
+        assert np.array_equal(s_kept[key], s_every[key]), key
+    assert g_kept == g_every
+    # pairs made: at least the rises of the count of real pairs from step to step
+    made = sum(max(0, b - a) for a, b in zip(c_every, c_every[1:]))
+    assert made > 20, c_every[::10]
+    assert n_every == 150 and added_every == 0
+    # Collecting the list whenever a pair is made would take at least one collection per
+    # step at which the count rose, and one at the first step. Pairs are made here some 30 at
+    # a time, more than a row's room (kRowRoom) often: the list is collected then, and the
+    # pairs made at the other steps are added.
+    rising = sum(1 for a, b in zip(c_every, c_every[1:]) if b > a)
+    assert added_kept > 0.2 * made and n_kept < rising, (made, rising, added_kept, n_kept)
 
 
 @pytest.mark.parametrize("suffix", [".xml", ".xml.bz2", ".bin"])
