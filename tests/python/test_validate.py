@@ -180,6 +180,19 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings():
         assert v["passed"] is passed and "count 5 -> 5" in v["what"], v
 
 
+def test_the_finer_spacing_trend_compares_the_16_mm_bar_at_1_4_and_1_mm():
+    assert validate.trends(False)["spacing-h16-fine"] == ["bar-h16-dx1.4", "bar-h16-dx1.0"]
+    assert validate.cases(False)["bar-h16-dx1.0"] == ("bar", {"thickness": 16, "spacing": 1.0})
+    assert validate.cases(False)["bar-h16-dx0.8"] == ("bar", {"thickness": 16, "spacing": 0.8})
+    for count, passed in ((5, True), (4, False)):  # 5 cracks at 1.4 mm: 4 is -20 %
+        spec = {
+            "coarse": ("bar", 16, 5, {"spacing_mm": 36.5}),
+            "fine": ("bar", 16, count, {"spacing_mm": 36.5}),
+        }
+        v = validate.check("spacing-h16-fine", rows(spec), ["coarse", "fine"])
+        assert v["passed"] is passed and f"count 5 -> {count}" in v["what"], v
+
+
 def test_the_16_mm_rate_pair_is_two_strength_fields_at_dx_1_4():
     assert validate.trends(False)["rate-h16"] == [
         "bar-h16-dx1.4",
