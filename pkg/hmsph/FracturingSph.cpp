@@ -287,6 +287,56 @@ bool SphPairLog::madeByIg2Since(unsigned long since, std::vector<std::pair<int, 
     return madeLog().since(since, out, now);
 }
 
+unsigned long SphPairLog::destructions() {
+    EventLog<const void*>& log = destructionLog();
+    const std::lock_guard<std::mutex> lock(log.mutex);
+    return log.first + log.entries.size();
+}
+
+// ---------------------------------------------------------------- SphPairValues
+namespace {
+// Never destroyed, as the log above: engines may release at exit after other statics.
+std::vector<std::pair<const void*, std::function<void()>>>& heldValues() {
+    static auto* held = new std::vector<std::pair<const void*, std::function<void()>>>;
+    return *held;
+}
+} // namespace
+
+std::recursive_mutex& SphPairValues::mutex() {
+    static auto* m = new std::recursive_mutex;
+    return *m;
+}
+
+std::atomic<unsigned long>& SphPairValues::pythonWrites() {
+    static std::atomic<unsigned long> count{0};
+    return count;
+}
+
+void SphPairValues::write() {
+    const std::lock_guard<std::recursive_mutex> lock(mutex());
+    auto& held = heldValues();
+    if (held.empty()) return;
+    std::vector<std::pair<const void*, std::function<void()>>> writers;
+    writers.swap(held); // a writer may hold again (it does not: it has written)
+    for (auto& w : writers) w.second();
+}
+
+void SphPairValues::hold(const void* engine, std::function<void()> writer) {
+    const std::lock_guard<std::recursive_mutex> lock(mutex());
+    for (auto& w : heldValues()) {
+        if (w.first != engine) continue;
+        w.second = std::move(writer);
+        return;
+    }
+    heldValues().push_back({engine, std::move(writer)});
+}
+
+void SphPairValues::release(const void* engine) {
+    const std::lock_guard<std::recursive_mutex> lock(mutex());
+    auto& held = heldValues();
+    held.erase(std::remove_if(held.begin(), held.end(), [&](const auto& w) { return w.first == engine; }), held.end());
+}
+
 // ---------------------------------------------------------------- Ig2
 bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const shared_ptr<Shape>& s2, const State& st1,
                                              const State& st2, const Vector3r& shift2, const bool& force,
@@ -322,6 +372,7 @@ bool Ig2_SphParticle_SphParticle_SphGeom::go(const shared_ptr<Shape>& s1, const 
     // id2) leaves iterLastSeen as the memory was.
     I->iterLastSeen = -1;
     auto& g = static_cast<SphGeom&>(*I->geom);
+    g.computedIter = scene->iter; // newer than what SphStressEngine holds of an earlier step
     g.rij = rij;
     g.distance = distance;
     g.support = support;

@@ -6,6 +6,8 @@
 #pragma once
 #include <algorithm>
 #include <atomic>
+#include <functional>
+#include <mutex>
 #include <vector>
 #include <hmsph/physics/physics.hpp>
 #include <hmsph/yade/Body.hpp>
@@ -405,6 +407,24 @@ struct SphPairLog {
     // SphStressEngine adds them to its kept list instead of collecting it again.
     static void madeByIg2(int id1, int id2);
     static bool madeByIg2Since(unsigned long since, std::vector<std::pair<int, int>>& out, unsigned long& now);
+    static unsigned long destructions(); // the number of destructions so far
+};
+
+// SphStressEngine keeps its pairs' geometry, force and hourglass stretch in its own arrays
+// and writes them to the SphGeoms and SphPhys only when something reads those: Python (the
+// attributes, dict()), a save, or another engine. It registers here after each step whose
+// values it holds; write() has every registered engine write its values and forgets them.
+// C++ code reading SphGeom or SphPhys values calls write() first. The mutex is held by
+// SphStressEngine for its whole step and by write(), so that a read from Python while a run
+// goes on waits for the step to end.
+struct SphPairValues {
+    static void write();
+    static void hold(const void* engine, std::function<void()> writer); // replaces a former one
+    static void release(const void* engine);                            // without writing
+    static std::recursive_mutex& mutex();
+    // Values set from Python (or loaded) into SphPhys: SphStressEngine takes the
+    // hourglass stretches from them again when the count changed.
+    static std::atomic<unsigned long>& pythonWrites();
 };
 
 class SphGeom : public IGeom {
@@ -415,18 +435,19 @@ public:
     Vector3r kernelGradient = Vector3r::Zero(); // grad_1 W_12 [1/m^4] (Law2)
     Real support = 0;                           // kernel support radius 2h of the pair [m] (Ig2)
     bool severed = false;                       // the pair was cut by a full fracture (Ig2)
-    long engineIter = -1;                       // iteration at which SphStressEngine last set it (not saved)
+    long engineIter = -1;                       // iteration whose geometry SphStressEngine wrote (not saved)
     bool erasePending = false;                  // SphStressEngine cut the pair: Law2 removes it next step
+    long computedIter = -1;                     // iteration at which Ig2 last computed it (not saved, not in Python)
 
     SphGeom() {
         createIndex();
         ++SphPairLog::made();
     }
     ~SphGeom() override { SphPairLog::destroyed(this); }
-    // SphStressEngine set the geometry at the iteration before `iter` (and sets it at `iter`).
-    bool leftToEngine(long iter) const { return engineIter >= 0 && engineIter == iter - 1; }
-    // The same, as SphStressEngine also leaves it on the Interaction, where Ig2 and Law2 read
-    // it without loading the SphGeom: Interaction::iterLastSeen (hidden from Python and not
+    static void hmsphBeforeAccess() { SphPairValues::write(); } // Python and saves read current values
+    // SphStressEngine computed the geometry at the iteration before `iter` (and computes it at
+    // `iter`), as it says on the Interaction, where Ig2 and Law2 read it without loading the
+    // SphGeom: Interaction::iterLastSeen (hidden from Python and not
     // saved), which the colliders that use it set to the iteration, >= 0, and YADE starts
     // at -1, so that the stamp -2 - (2 iter + erase) is none of theirs. `erase`: the engine
     // cut the pair at that iteration, and Law2 removes it (erasePending).
@@ -437,9 +458,10 @@ public:
     static bool erasePendingOn(const Interaction& I) { return ((-2 - I.iterLastSeen) & 1) != 0; }
     HMSPH_CLASS(
         SphGeom, IGeom,
-        "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, current after every "
-        "step: set by Ig2 and Law2 when the pair is made, then by SphStressEngine from the positions of each step "
-        "(engineIter).")
+        "Geometry of an SPH pair (1, 2): pair vector, distance, kernel value and gradient, of the last step: set "
+        "by Ig2 and Law2 when the pair is made, then computed by SphStressEngine from the positions of each step "
+        "(engineIter) and written here when it is read, from Python, by a save or by another engine "
+        "(SphStressEngine.deferPairValues).")
     HMSPH_INDEXABLE(SphGeom, IGeom)
     template <class V>
     static void attributes(V& v) {
@@ -450,10 +472,10 @@ public:
         v(&SphGeom::support, "support", "Kernel support radius 2h of the pair [m].", hmsph::reg::ReadOnly);
         v(&SphGeom::severed, "severed", "The pair was cut for good by a full fracture.", hmsph::reg::ReadOnly);
         v(&SphGeom::engineIter, "engineIter",
-          "Iteration at which SphStressEngine last set rij, distance, support, kernelValue and kernelGradient from "
-          "the positions of that iteration (-1: never since the pair was made or the scene loaded). At the next "
-          "iteration Ig2_SphParticle_SphParticle_SphGeom and Law2_SphGeom_SphPhys_FracturingSph leave the pair to "
-          "SphStressEngine, which sets them again; without it they compute them themselves.",
+          "Iteration from whose positions SphStressEngine last computed rij, distance, support, kernelValue and "
+          "kernelGradient (-1: never since the pair was made or the scene loaded). At the next iteration "
+          "Ig2_SphParticle_SphParticle_SphGeom and Law2_SphGeom_SphPhys_FracturingSph leave the pair to "
+          "SphStressEngine, which computes them again; without it they compute them themselves.",
           hmsph::reg::ReadOnly | hmsph::reg::NoSave);
     }
 };
@@ -475,7 +497,13 @@ public:
         ++SphPairLog::made();
     }
     ~SphPhys() override { SphPairLog::destroyed(this); }
-    HMSPH_CLASS(SphPhys, IPhys, "Constants of an SPH pair, and the last pair force.")
+    static void hmsphBeforeAccess() { SphPairValues::write(); } // Python and saves read current values
+    void postLoad() { ++SphPairValues::pythonWrites(); }        // set from Python or loaded
+    HMSPH_CLASS(SphPhys, IPhys,
+                "Constants of an SPH pair, the last pair force and the hourglass stretch. SphStressEngine holds the "
+                "force and the stretch between steps and writes them here when they are read, from Python, by a save "
+                "or by another engine (SphStressEngine.deferPairValues); a stretch set from Python is taken at the "
+                "next step.")
     HMSPH_INDEXABLE(SphPhys, IPhys)
     template <class V>
     static void attributes(V& v) {
@@ -489,7 +517,8 @@ public:
         v(&SphPhys::beta, "beta", "Artificial viscosity beta [-].", hmsph::reg::ReadOnly);
         v(&SphPhys::exponent, "exponent", "Artificial stress exponent n [-].", hmsph::reg::ReadOnly);
         v(&SphPhys::force, "force",
-          "Force on particle 1 from particle 2 [N], of the last step (set by SphStressEngine after its stress update).",
+          "Force on particle 1 from particle 2 [N], of the last step (computed by SphStressEngine after its stress "
+          "update).",
           hmsph::reg::ReadOnly);
         v(&SphPhys::hourglassStiffness, "hourglassStiffness",
           "Hourglass stiffness of the pair, the mean of the materials' hourglassControl x young [Pa].",

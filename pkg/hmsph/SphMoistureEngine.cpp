@@ -88,6 +88,7 @@ void SphMoistureEngine::collect() {
 
 void SphMoistureEngine::collectPairs() {
     static const int geomIndex = SphGeom().getClassIndex();
+    SphPairValues::write(); // the distances of the last step (SphStressEngine holds them)
     const auto& bodies = scene->bodies->body;
     entries_.clear();
     selfShepard_.assign(real_.size(), 0.0);

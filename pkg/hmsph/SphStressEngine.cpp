@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <omp.h>
 #include <sstream>
@@ -110,6 +111,7 @@ void SphStressEngine::collectPairs(int threads) {
         eraseLeaving();
         return;
     }
+    writePairValues(); // the hourglass stretches held, which the collection takes from the SphPhys
     virtualLive_ = uncutVirtual_;
     ++nPairCollections;
     // One pass over the interactions (scattered in memory) copies what the rows need into
@@ -150,7 +152,7 @@ void SphStressEngine::collectPairs(int threads) {
             const int k1 = particleOf_[I.id1], k2 = particleOf_[I.id2];
             if (k1 < 0 || k2 < 0) continue;
             if (particles_[k1].state->isBoundary && particles_[k2].state->isBoundary) continue; // virtualPairs_
-            const bool left = g.leftToEngine(scene->iter);
+            const bool left = SphGeom::leftToEngine(I, scene->iter);
             if (g.severed || (!left && g.distance >= g.support)) continue; // Law2 removed it
             auto& ph = static_cast<SphPhys&>(*I.phys);
             Pair p = makePair(k1, k2, I, ph, g);
@@ -434,16 +436,73 @@ bool SphStressEngine::pairGeometry(Pair& p, hmsph::Kernel& kernel) const {
     return true;
 }
 
-void SphStressEngine::writeGeometry(const Pair& p) const {
-    if (!geometryInEngine) return; // Ig2 and Law2 set the same values, and do so again at the next step
-    SphGeom& g = *p.geom;
+void SphStressEngine::setGeometry(SphGeom& g, const Pair& p, long iter) const {
     g.rij = pairVector(p);
     g.distance = p.distance;
     g.support = smoothing_[p.k1] + smoothing_[p.k2];
     g.kernelValue = p.kernelValue;
     g.kernelGradient = p.gradient;
-    g.engineIter = scene->iter;
+    g.engineIter = iter;
+}
+
+void SphStressEngine::writeGeometry(const Pair& p) const {
+    if (!geometryInEngine) return; // Ig2 and Law2 set the same values, and do so again at the next step
+    if (!deferPairValues) setGeometry(*p.geom, p, scene->iter);
     p.interaction->iterLastSeen = SphGeom::engineStamp(scene->iter, p.cutNow); // cutNow: erasePending
+}
+
+// The values held (deferPairValues) to the listed pairs' SphGeoms and SphPhys, those of
+// them that were not destroyed since they were held: the stretches, and the geometry and
+// force while this step's arrays are those of heldIter_. A geometry that Ig2 computed
+// after heldIter_ (this engine did not run since) is newer and left as it is. Reads
+// nothing but this engine's arrays and the objects the destruction log clears.
+void SphStressEngine::writePairValues() {
+    if (!valuesHeld_) return;
+    const bool geometry = geometryHeld_;
+    valuesHeld_ = geometryHeld_ = false;
+    std::vector<const void*> destroyed;
+    unsigned long now = 0;
+    if (!SphPairLog::destroyedSince(heldDestructions_, destroyed, now)) {
+        // the log no longer says which were destroyed: none is written
+        std::cerr << "SphStressEngine: too many SphGeoms and SphPhys were destroyed since iteration " << heldIter_
+                  << " to tell which of its pairs are left; their geometry, force and hourglass stretch of that "
+                     "iteration are not written to them\n";
+        return;
+    }
+    std::sort(destroyed.begin(), destroyed.end());
+    const auto alive = [&](const void* object) {
+        return !std::binary_search(destroyed.begin(), destroyed.end(), object);
+    };
+    const bool withGeometry = geometry && geometryInEngine;
+    for (int t = 0; t < int(chunks_.size()); ++t) {
+        if (t == virtualChunk_) continue; // no SphGeom, no SphPhys
+        for (size_t q = 0; q < chunks_[t].size(); ++q) {
+            const Pair& p = chunks_[t][q];
+            if (p.k1 < 0 || !p.phys) continue;
+            if (alive(p.phys)) {
+                p.phys->hourglass = p.hourglass;
+                if (geometry) p.phys->force = pairForces_[slots_[2 * (chunkOffset_[t] + q)]];
+            }
+            if (withGeometry && alive(p.geom) && p.geom->computedIter <= heldIter_) setGeometry(*p.geom, p, heldIter_);
+        }
+    }
+}
+
+// The stretches set from Python (or loaded) since they were last taken: every listed
+// pair's, from its SphPhys (all written before the first was set: SphPairValues).
+void SphStressEngine::takeHourglass() {
+    pythonWrites_ = SphPairValues::pythonWrites().load();
+    for (int t = 0; t < int(chunks_.size()); ++t) {
+        for (Pair& p : chunks_[t]) {
+            if (p.k1 >= 0 && p.phys) p.hourglass = p.phys->hourglass;
+        }
+    }
+}
+
+SphStressEngine::~SphStressEngine() {
+    const std::lock_guard<std::recursive_mutex> lock(SphPairValues::mutex());
+    writePairValues();
+    SphPairValues::release(this);
 }
 
 // Resets the interactions of leaving_ (as InteractionContainer::requestErase does), and
@@ -611,6 +670,10 @@ Real fieldValue(const std::string& field, const FracturingSphState& s) {
 
 void SphStressEngine::action() {
     if (scene->isPeriodic) throw std::runtime_error("SphStressEngine: periodic cells are not supported by hmsph");
+    // The whole step, so that SphPairValues::write() (from Python while a run goes on)
+    // waits for it to end; the geometry and force held are of the arrays about to change.
+    const std::lock_guard<std::recursive_mutex> lock(SphPairValues::mutex());
+    geometryHeld_ = false;
     collectParticles();
     buildModels();
     nParticles = particles_.size();
@@ -619,6 +682,7 @@ void SphStressEngine::action() {
     copyKinematics(threads);
     if (severedChanged_) rearmUncutCandidates();
     collectPairs(threads);
+    if (SphPairValues::pythonWrites().load() != pythonWrites_) takeHourglass();
     velocityGradients(threads);
     StepCounts counts = updateParticles(threads);
     counts.severed += fractureParticles();
@@ -633,6 +697,15 @@ void SphStressEngine::action() {
     nSevered += counts.severed;
     nSolverFailures += counts.failures;
     maxDamage = counts.maxDamage;
+    if (deferPairValues) {
+        valuesHeld_ = geometryHeld_ = true;
+        heldIter_ = scene->iter;
+        heldDestructions_ = SphPairLog::destructions();
+        SphPairValues::hold(this, [this] { writePairValues(); });
+    } else {
+        valuesHeld_ = false; // written in pairForces
+        SphPairValues::release(this);
+    }
     checkStability(threads);
 }
 
@@ -971,6 +1044,7 @@ void SphStressEngine::pairForces(int threads) {
     // The pairs of two virtual particles carry no force: not visited below, and their
     // entries not summed in the rows.
     const bool withVirtual = false;
+    const bool defer = deferPairValues;
     forEachPair(
         threads,
         [&](int, long, Pair& p, const long* slots) {
@@ -980,14 +1054,14 @@ void SphStressEngine::pairForces(int threads) {
             if (!p.cutNow) {
                 const Vector3r d = kinematics_[p.k2].pos - kinematics_[p.k1].pos;
                 const PairGeometry g{pairVector(p), p.distance, p.kernelValue, p.gradient};
-                const bool intact = Law2_SphGeom_SphPhys_FracturingSph::intactPair(s1, s2);
-                if (intact) p.hourglass = p.phys->hourglass; // as Python may have left it
                 f = Law2_SphGeom_SphPhys_FracturingSph::pairForce(
                     g, p, s1, s2, kinematics_[p.k1].vel - kinematics_[p.k2].vel, gradientWeight(p.k1, p.gradient, d),
                     gradientWeight(p.k2, -p.gradient, -d), dt);
-                p.phys->hourglass = p.hourglass;
             }
-            p.phys->force = f;
+            if (!defer) {
+                p.phys->hourglass = p.hourglass;
+                p.phys->force = f;
+            }
             writeGeometry(p); // in the same pass as its SphPhys
             pairForces_[slots[0]] = f;
             pairForces_[slots[1]] = -f;

@@ -17,6 +17,7 @@ public:
     Real maxSpeed = 0;               // stop above this particle speed [m/s]; 0: 10 x the largest p-wave speed
     bool keepPairs = true;           // keep the pair list from step to step (False: collect it every step)
     bool geometryInEngine = true;    // compute the pairs' geometry here (False: leave it to Ig2 and Law2)
+    bool deferPairValues = true;     // write SphGeom and SphPhys values when they are read (False: every step)
     long nPairCollections = 0;       // steps that collected the pair list from the interactions
     long nPairsAdded = 0;            // pairs made by Ig2 that were added to the kept list
     // statistics of the last step (read-only)
@@ -64,6 +65,13 @@ public:
           "the support; Ig2 and Law2 then skip the pairs at the next step (SphGeom.engineIter). False: Ig2 and Law2 "
           "compute it at every step, as for a pair just made, and the SphGeoms hold their values. The results are the "
           "same bit for bit; False is slower, and is there to check that.");
+        v(&SphStressEngine::deferPairValues, "deferPairValues",
+          "Hold each pair's geometry (SphGeom: rij, distance, support, kernelValue, kernelGradient, engineIter), force "
+          "and hourglass stretch (SphPhys.force, SphPhys.hourglass) in the pair list between steps, and write them to "
+          "the SphGeoms and SphPhys when they are read: an attribute read or set from Python, dict(), O.save, another "
+          "engine that reads them (SphMoistureEngine), or this engine's removal. What is read is thus the value of "
+          "the last step, as if it were written at every step. False: written at every step. The results are the "
+          "same bit for bit; False is slower, and is there to check that.");
         using hmsph::reg::NoSave;
         using hmsph::reg::ReadOnly;
         v(&SphStressEngine::nPairCollections, "nPairCollections",
@@ -92,6 +100,7 @@ public:
     }
     void postLoad();
     void action() override;
+    ~SphStressEngine() override;
 
 private:
     struct Particle {
@@ -145,7 +154,19 @@ private:
     // `kernel` is the caller's last kernel, made again only when the pair's h or type differ
     // (the same constants, so the same bits, without a division per pair).
     bool pairGeometry(Pair& p, hmsph::Kernel& kernel) const;
-    void writeGeometry(const Pair& p) const; // to its SphGeom, stamped with this iteration
+    void writeGeometry(const Pair& p) const; // to its SphGeom (not deferPairValues), stamped with this iteration
+    void setGeometry(SphGeom& g, const Pair& p, long iter) const;
+    // The values held for the SphGeoms and SphPhys (deferPairValues): each listed pair's
+    // hourglass stretch, newer than its SphPhys's since the list was collected or the
+    // values written (valuesHeld_), and the geometry and force of iteration heldIter_,
+    // from the arrays of that step (geometryHeld_, until the next step starts). Written
+    // to the pairs' objects that were not destroyed since heldDestructions_ (SphPairLog).
+    bool valuesHeld_ = false, geometryHeld_ = false;
+    long heldIter_ = -1;
+    unsigned long heldDestructions_ = 0;
+    unsigned long pythonWrites_ = 0; // SphPairValues::pythonWrites() when the stretches were last taken
+    void writePairValues();
+    void takeHourglass(); // each listed pair's stretch from its SphPhys
     Vector3r pairVector(const Pair& p) const {
         return kinematics_[p.k1].pos - (kinematics_[p.k2].pos + Vector3r::Zero()); // as Ig2 (shift2 = 0)
     }

@@ -398,6 +398,72 @@ def test_pairs_made_while_the_list_is_kept_are_added_to_it_and_give_the_run_that
     assert added_kept > 0.2 * made and n_kept < rising, (made, rising, added_kept, n_kept)
 
 
+def _pair_values():
+    """{(id1, id2): (force, hourglass)} of the real interactions."""
+    return {(i.id1, i.id2): (tuple(i.phys.force), i.phys.hourglass) for i in O.interactions if i.isReal}
+
+
+def _held_run(defer, remove_engine=False):
+    O.reset()
+    shrinking_bar(threads=2)
+    stress_engine().deferPairValues = defer
+    O.run(300, True)
+    # a stretch set from Python, on the pair of the lowest ids that has one
+    key = min((i.id1, i.id2) for i in O.interactions if i.isReal and i.phys.hourglass != 0)
+    O.interactions[key[0], key[1]].phys.hourglass = 1e-7
+    O.run(100, True)
+    nSevered = stress_engine().nSevered
+    if remove_engine:  # the engine writes what it holds as it goes
+        O.engines = [e for e in O.engines if not isinstance(e, w.SphStressEngine)]
+    stamps = {i.geom.engineIter for i in O.interactions if i.isReal}
+    return snapshot(), _pair_geometries(), _pair_values(), stamps, nSevered
+
+
+def test_pair_values_held_by_the_engine_read_as_if_written_at_every_step():
+    # With deferPairValues SphStressEngine keeps each pair's geometry, force and hourglass
+    # stretch in its arrays and writes them to the SphGeom and SphPhys when they are read
+    # (here from Python, and once by the engine removed from the scene). What is read, and
+    # the run (with pairs cut and a stretch set from Python), is the same bit for bit as
+    # with the values written at every step.
+    ref_state, ref_geom, ref_values, ref_stamps, ref_cut = _held_run(False)
+    assert ref_stamps == {O.iter - 1} and ref_cut > 100
+    assert sum(1 for f, e in ref_values.values() if e != 0) > 500
+    assert sum(1 for f, e in ref_values.values() if np.linalg.norm(f) > 0) > 0.9 * len(ref_values)
+    for remove_engine in (False, True):
+        state, geom, values, stamps, cut = _held_run(True, remove_engine)
+        for key in ("pos", "vel", "stress", "crack"):
+            assert np.array_equal(state[key], ref_state[key]), (key, remove_engine)
+        assert cut == ref_cut and stamps == ref_stamps
+        assert geom == ref_geom and len(geom) > 1000, remove_engine
+        assert values == ref_values, remove_engine
+
+
+def test_pair_values_read_while_a_run_goes_on_wait_for_its_step():
+    # Python reads while O.run() goes on in the background: each read waits for the step
+    # that runs (SphPairValues' lock) and gets the values of a whole step.
+    shrinking_bar(threads=2)
+    O.run(50, True)
+    pairs = [i for i in O.interactions if i.isReal][:200]
+    O.run(300)
+    reads = 0
+    while O.running:
+        for i in pairs:
+            g, ph = i.geom, i.phys
+            if g is None or ph is None:  # cut in the meantime
+                continue
+            distance = g.distance
+            assert np.isfinite(distance) and 0 < distance < g.support
+            assert np.all(np.isfinite(ph.force))
+            reads += 1
+    O.wait()
+    assert O.iter == 350 and reads > 0
+    pairs = [i for i in O.interactions if i.isReal]
+    assert len(pairs) > 1000
+    for i in pairs:  # after the run: the values of its last step
+        assert i.geom.engineIter == O.iter - 1
+        assert np.linalg.norm(np.array(i.geom.rij)) == pytest.approx(i.geom.distance, rel=1e-12)
+
+
 @pytest.mark.parametrize("suffix", [".xml", ".xml.bz2", ".bin"])
 def test_every_class_survives_save_and_load(tmp_path, suffix):
     mat = hs.material(tensileStrength=900.0, kernel="WendlandC2", label="clay")

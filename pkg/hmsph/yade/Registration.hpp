@@ -18,6 +18,8 @@
 //         void postLoad();                         // optional: runs after construction, updateAttrs,
 //                                                  // every attribute assignment and loading
 //         template <class C> static void pyExtras(C& cls); // optional: more Python methods
+//         static void hmsphBeforeAccess();         // optional: runs before an attribute is read or
+//                                                  // set from Python, before dict() and a save
 //     };
 //
 // and once, in a .cpp file, at namespace scope outside any namespace:
@@ -214,6 +216,16 @@ void archiveMember(Archive& ar, const char* name, T& member) {
     }
 }
 
+// Calls T::hmsphBeforeAccess() if T declares one.
+template <class T, class = void>
+struct HasBeforeAccess : std::false_type {};
+template <class T>
+struct HasBeforeAccess<T, std::void_t<decltype(&T::hmsphBeforeAccess)>> : std::true_type {};
+template <class T>
+void beforeAccess() {
+    if constexpr (HasBeforeAccess<T>::value) T::hmsphBeforeAccess();
+}
+
 // ---- visitors over the attribute list T::attributes(v) ----
 template <class T>
 struct SetVisitor {
@@ -225,6 +237,7 @@ struct SetVisitor {
     void operator()(M C::*member, const char* name, const char*, unsigned = Default) {
         if (found || key != name) return;
         found = true;
+        beforeAccess<T>();
         if (!Codec<M>::set(self.*member, value))
             raise(PyExc_TypeError, std::string(T::hmsphClassName()) + "." + name + ": expected " + Codec<M>::expected +
                                        ", got " + pyTypeName(value));
@@ -271,6 +284,7 @@ bool setAttr(T& self, const std::string& key, const bp::object& value) {
 
 template <class T>
 bp::dict dict(const T& self) {
+    beforeAccess<T>();
     bp::dict d;
     DictVisitor<T> v{self, d};
     T::attributes(v);
@@ -280,6 +294,7 @@ bp::dict dict(const T& self) {
 template <class T, class Archive>
 void serialize(T& self, Archive& ar) {
     using Base = typename T::HmsphBase;
+    if constexpr (Archive::is_saving::value) beforeAccess<T>();
     ar& boost::serialization::make_nvp(T::hmsphBaseName(), boost::serialization::base_object<Base>(self));
     ArchiveVisitor<T, Archive> v{self, ar};
     T::attributes(v);
@@ -323,11 +338,20 @@ struct PythonVisitor {
     void operator()(M C::*member, const char* name, const char* doc, unsigned flags = Default) {
         std::string fullDoc = std::string(doc) + " (default: " + Codec<M>::show(defaults.*member) + ")";
         bp::object getter;
-        if constexpr (isEigen<M>) {
+        if constexpr (isEigen<M> && HasBeforeAccess<T>::value) {
+            auto get = [member](T& obj) -> M& {
+                beforeAccess<T>();
+                return obj.*member;
+            };
+            getter = bp::make_function(get, bp::return_internal_reference<>(), boost::mpl::vector<M&, T&>());
+        } else if constexpr (isEigen<M>) {
             // by reference, so that s.stress[0,1] = x changes the object (as YADE does)
             getter = bp::make_getter(member, bp::return_internal_reference<>());
         } else {
-            auto get = [member](const T& obj) { return Codec<M>::get(obj.*member); };
+            auto get = [member](const T& obj) {
+                beforeAccess<T>();
+                return Codec<M>::get(obj.*member);
+            };
             getter = bp::make_function(get, bp::default_call_policies(), boost::mpl::vector<bp::object, const T&>());
         }
         if (flags & ReadOnly) {
@@ -337,6 +361,7 @@ struct PythonVisitor {
         std::string key(name);
         // Set, then validate (postLoad); a refused value leaves the old one in place.
         auto set = [key, member](T& obj, const bp::object& value) {
+            beforeAccess<T>();
             M previous = obj.*member;
             obj.pySetAttr(key, value);
             try {
