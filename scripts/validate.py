@@ -32,8 +32,9 @@ The trends (the name, what is asserted, and its tolerance):
 - ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on two
   strength fields (the 0.6 s cases take some two hours of one thread each): the mean count
   and mean spacing over the fields within 10 %;
-- ``spacing-h16`` and ``spacing-h16-fine``: the 16 mm bar at dx = 2 and 1.4 mm, and at
-  dx = 1.4 and 1.0 mm: the crack count and the mean spacing differ by at most 15 %;
+- ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
+  and 1.4 mm, at dx = 1.4 and 1.0 mm, and at dx = 1.0 and 0.8 mm: the crack count and the
+  mean spacing differ by at most 15 %;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
   damping 0.6 -> 0.3 and 0.6 -> 0.8 moves the count and the mean spacing, each the mean
   over the strength fields 1, 2 and 3, by at most 10 % (as for the rate trends).
@@ -73,7 +74,7 @@ study = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(study)
 
 RATE_TOLERANCE = 0.10
-PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-24.json"
+PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-24-dx0.8.json"
 LATTICE_TOLERANCE = 0.15
 SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, and 1.4 and 1 mm
 ANGLE_TOLERANCE_DEG = 5.0
@@ -154,6 +155,7 @@ def trends(quick: bool) -> dict:
         "lattice": ["bar-h8", "bar-h8-lattice45"],
         "spacing-h16": ["bar-h16", "bar-h16-dx1.4"],
         "spacing-h16-fine": ["bar-h16-dx1.4", "bar-h16-dx1.0"],
+        "spacing-h16-finest": ["bar-h16-dx1.0", "bar-h16-dx0.8"],
         "rate-h16": [
             "bar-h16-dx1.4",
             "bar-h16-dx1.4-seed2",
@@ -315,7 +317,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
             f"tolerance {RATE_TOLERANCE:.0%}"
         )
-    elif name in ("spacing-h16", "spacing-h16-fine"):
+    elif name in ("spacing-h16", "spacing-h16-fine", "spacing-h16-finest"):
         a, b = (rows[c] for c in needed)
         dn, okn = _within(b["transverse_cracks"], a["transverse_cracks"], SPACING_TOLERANCE)
         ds, oks = _within(b["transverse_spacing_mm"], a["transverse_spacing_mm"], SPACING_TOLERANCE)

@@ -182,6 +182,7 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings():
 
 def test_the_finer_spacing_trend_compares_the_16_mm_bar_at_1_4_and_1_mm():
     assert validate.trends(False)["spacing-h16-fine"] == ["bar-h16-dx1.4", "bar-h16-dx1.0"]
+    assert validate.trends(False)["spacing-h16-finest"] == ["bar-h16-dx1.0", "bar-h16-dx0.8"]
     assert validate.cases(False)["bar-h16-dx1.0"] == ("bar", {"thickness": 16, "spacing": 1.0})
     assert validate.cases(False)["bar-h16-dx0.8"] == ("bar", {"thickness": 16, "spacing": 0.8})
     for count, passed in ((5, True), (4, False)):  # 5 cracks at 1.4 mm: 4 is -20 %
