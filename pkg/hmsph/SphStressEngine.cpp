@@ -474,29 +474,31 @@ void SphStressEngine::writePairValues() {
         return !std::binary_search(destroyed.begin(), destroyed.end(), object);
     };
     const bool withGeometry = geometry && geometryInEngine;
-    for (int t = 0; t < int(chunks_.size()); ++t) {
-        if (t == virtualChunk_) continue; // no SphGeom, no SphPhys
-        for (size_t q = 0; q < chunks_[t].size(); ++q) {
-            const Pair& p = chunks_[t][q];
-            if (p.k1 < 0 || !p.phys) continue;
+    const bool withVirtual = false; // no SphGeom, no SphPhys
+    forEachPair(
+        1,
+        [&](int, long, Pair& p, const long* slots) {
+            if (!p.phys) return;
             if (alive(p.phys)) {
                 p.phys->hourglass = p.hourglass;
-                if (geometry) p.phys->force = pairForces_[slots_[2 * (chunkOffset_[t] + q)]];
+                if (geometry) p.phys->force = pairForces_[slots[0]];
             }
             if (withGeometry && alive(p.geom) && p.geom->computedIter <= heldIter_) setGeometry(*p.geom, p, heldIter_);
-        }
-    }
+        },
+        withVirtual);
 }
 
 // The stretches set from Python (or loaded) since they were last taken: every listed
 // pair's, from its SphPhys (all written before the first was set: SphPairValues).
 void SphStressEngine::takeHourglass() {
     pythonWrites_ = SphPairValues::pythonWrites().load();
-    for (int t = 0; t < int(chunks_.size()); ++t) {
-        for (Pair& p : chunks_[t]) {
-            if (p.k1 >= 0 && p.phys) p.hourglass = p.phys->hourglass;
-        }
-    }
+    const bool withVirtual = false;
+    forEachPair(
+        1,
+        [&](int, long, Pair& p, const long*) {
+            if (p.phys) p.hourglass = p.phys->hourglass;
+        },
+        withVirtual);
 }
 
 SphStressEngine::~SphStressEngine() {
