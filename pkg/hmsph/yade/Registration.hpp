@@ -338,15 +338,13 @@ struct PythonVisitor {
     void operator()(M C::*member, const char* name, const char* doc, unsigned flags = Default) {
         std::string fullDoc = std::string(doc) + " (default: " + Codec<M>::show(defaults.*member) + ")";
         bp::object getter;
-        if constexpr (isEigen<M> && HasBeforeAccess<T>::value) {
+        if constexpr (isEigen<M>) {
+            // by reference, so that s.stress[0,1] = x changes the object (as YADE does)
             auto get = [member](T& obj) -> M& {
                 beforeAccess<T>();
                 return obj.*member;
             };
             getter = bp::make_function(get, bp::return_internal_reference<>(), boost::mpl::vector<M&, T&>());
-        } else if constexpr (isEigen<M>) {
-            // by reference, so that s.stress[0,1] = x changes the object (as YADE does)
-            getter = bp::make_getter(member, bp::return_internal_reference<>());
         } else {
             auto get = [member](const T& obj) {
                 beforeAccess<T>();
