@@ -351,8 +351,7 @@ def test_the_engine_computes_the_pair_geometry_as_ig2_and_law2_and_gives_the_sam
         assert stamps == ({O.iter - 1} if in_engine else {-1}), stamps
         # the same stamp on the interactions, where Ig2 and Law2 read it (Interaction.iterLastSeen,
         # hidden from Python: read by the ABI probe), -2 - (2 iter + 1 if the engine cut the pair)
-        probe = w.HmsphProbeEngine
-        seen = [probe.readInteraction(i.id1, i.id2)["iterLastSeen"] for i in O.interactions if i.isReal]
+        seen = _stamps()
         left = -2 - 2 * (O.iter - 1)
         if in_engine:
             assert set(seen) <= {left, left - 1} and seen.count(left) > 1000, sorted(set(seen))
@@ -370,6 +369,99 @@ def test_the_engine_computes_the_pair_geometry_as_ig2_and_law2_and_gives_the_sam
     for key in ("pos", "vel", "stress"):
         assert np.array_equal(s_engine[key], s_ig2[key]), key
     assert g_engine == g_ig2
+
+
+def _stamps():
+    """Interaction.iterLastSeen of each real interaction (read by the ABI probe), in O.interactions' order."""
+    probe = w.HmsphProbeEngine
+    return [probe.readInteraction(i.id1, i.id2)["iterLastSeen"] for i in O.interactions if i.isReal]
+
+
+def test_a_stamp_overwritten_or_cleared_in_steps_without_the_engine_leaves_the_run_as_it_was():
+    # Ig2 and Law2 leave a pair to SphStressEngine while its interaction carries the engine's
+    # stamp of the last iteration. A stamp overwritten between steps (as a collider that uses
+    # iterLastSeen would) makes Ig2 and Law2 compute that pair at the next step: the run stays
+    # the same bit for bit, and the engine stamps the pair again. After steps without the
+    # engine (Ig2 computed every pair and cleared the stamps) it stamps all of them again.
+    O.reset()
+    shrinking_bar(threads=2)
+    O.run(60, True)
+    reference = snapshot()
+    O.reset()
+    shrinking_bar(threads=2)
+    O.run(20, True)
+    left = -2 - 2 * (O.iter - 1)
+    seen = _stamps()
+    assert set(seen) <= {left, left - 1} and seen.count(left) > 1000, sorted(set(seen))
+    pairs = [(i.id1, i.id2) for i in O.interactions if i.isReal]
+    for i, j in pairs[: len(pairs) // 2 : 7]:  # some of the pairs
+        assert w.HmsphProbeEngine.setIterLastSeen(i, j, 3)
+    O.run(40, True)
+    state = snapshot()
+    for key in ("pos", "vel", "stress", "crack"):
+        assert np.array_equal(state[key], reference[key]), key
+    left = -2 - 2 * (O.iter - 1)
+    seen = _stamps()
+    assert set(seen) <= {left, left - 1} and seen.count(left) > 1000, sorted(set(seen))
+    engines = O.engines
+    O.engines = [x for x in engines if not isinstance(x, w.SphStressEngine)]
+    O.run(2, True)  # the first step leaves the pairs to the engine that ran at the last one
+    assert set(_stamps()) == {-1}
+    O.engines = engines
+    O.step()
+    seen = _stamps()
+    left = -2 - 2 * (O.iter - 1)
+    assert set(seen) <= {left, left - 1} and seen.count(left) > 1000, sorted(set(seen))
+
+
+def _blocks(materials, steps=12):
+    """Blocks of 10 x 10 x 10 particles, one per material, 1 m apart along x, their particles
+    moving apart (the artificial viscosity and the hourglass springs act), two threads, a fixed
+    time step: positions, velocities and stresses of each block after `steps` steps."""
+    O.reset()
+    blocks = []
+    for n, mat in enumerate(materials):
+        if mat is not None:
+            blocks.append(block(10, 10, 10, 0.002, mat, origin=(1.0 * n, 0, 0)))
+    O.engines = hs.engines(damping=0.0)
+    for e in O.engines:
+        e.ompThreads = 2
+        if isinstance(e, w.SphTimeStepper):
+            e.dead = True
+    O.dt = 2e-7
+    for ids in blocks:
+        centre = np.mean([O.bodies[b].state.pos for b in ids.values()], axis=0)
+        for b in ids.values():
+            x = np.array(O.bodies[b].state.pos) - centre
+            O.bodies[b].state.vel = tuple(50.0 * x + 0.01 * np.sin(2e3 * x))  # not affine: springs stretch
+    O.run(steps, True)
+    out = []
+    for ids in blocks:
+        s = [O.bodies[b].state for b in sorted(ids.values())]
+        out.append({
+            "pos": np.array([tuple(x.pos) for x in s]),
+            "vel": np.array([tuple(x.vel) for x in s]),
+            "stress": np.array([[x.stress[i, j] for i in range(3) for j in range(3)] for x in s]),
+        })
+    return out, O.interactions.countReal()
+
+
+def test_pairs_of_different_materials_keep_their_own_constants_in_one_pair_list():
+    # SphStressEngine keeps one entry of pair constants (h, kernel, sound speed, W(dx),
+    # viscosity, artificial stress exponent, hourglass stiffness) for all pairs that have the
+    # same: two blocks of different materials in one scene, their pairs in two chunks of the
+    # list (two threads), each move as the block alone does, bit for bit.
+    a = hs.material(young=2e6, viscosityAlpha=1.0, hourglassControl=0.05, artificialStressExponent=2.55)
+    b = hs.material(young=4e6, viscosityAlpha=0.3, hourglassControl=0.2, artificialStressExponent=4.0)
+    (together_a, together_b), pairs = _blocks([a, b])
+    assert pairs > 20000  # over 10,000 interactions: the list in two chunks
+    (alone_a,), _ = _blocks([a, None])
+    (alone_b,), _ = _blocks([None, b])
+    for together, alone in ((together_a, alone_a), (together_b, alone_b)):
+        for key in ("pos", "vel", "stress"):
+            assert np.array_equal(together[key], alone[key]), key
+    # and the materials move differently: the test would see a pair given the other's constants
+    assert not np.allclose(together_a["vel"], together_b["vel"], rtol=1e-6, atol=0)
 
 
 def test_pairs_made_while_the_list_is_kept_are_added_to_it_and_give_the_run_that_collects_it():
