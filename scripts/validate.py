@@ -33,8 +33,8 @@ The trends (the name, what is asserted, and its tolerance):
   strength fields (the 0.6 s cases take some two hours of one thread each): the mean count
   and mean spacing over the fields within 10 %;
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
-  and 1.4 mm, at dx = 1.4 and 1.0 mm, and at dx = 1.0 and 0.8 mm: the crack count and the
-  mean spacing differ by at most 15 %;
+  and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
+  dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
   damping 0.6 -> 0.3 and 0.6 -> 0.8 moves the count and the mean spacing, each the mean
   over the strength fields 1, 2 and 3, by at most 10 % (as for the rate trends).
@@ -115,6 +115,11 @@ def cases(quick: bool) -> dict:
     # and on a second strength field
     c["bar-h16-dx1.4-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 2})
+    # the 16 mm bar at dx = 2 and 1.4 mm on the strength fields 2 and 3 (the spacing trend
+    # compares means over three fields, as the rate trends do)
+    c["bar-h16-seed2"] = ("bar", {"thickness": 16, "seed": 2})
+    c["bar-h16-seed3"] = ("bar", {"thickness": 16, "seed": 3})
+    c["bar-h16-dx1.4-seed3"] = ("bar", {"thickness": 16, "spacing": 1.4, "seed": 3})
     # the spacing study's finer rows (some 1 and 2 hours of two threads)
     c["bar-h16-dx1.0"] = ("bar", {"thickness": 16, "spacing": 1.0})
     c["bar-h16-dx0.8"] = ("bar", {"thickness": 16, "spacing": 0.8})
@@ -153,7 +158,14 @@ def trends(quick: bool) -> dict:
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
-        "spacing-h16": ["bar-h16", "bar-h16-dx1.4"],
+        "spacing-h16": [
+            "bar-h16",
+            "bar-h16-seed2",
+            "bar-h16-seed3",
+            "bar-h16-dx1.4",
+            "bar-h16-dx1.4-seed2",
+            "bar-h16-dx1.4-seed3",
+        ],
         "spacing-h16-fine": ["bar-h16-dx1.4", "bar-h16-dx1.0"],
         "spacing-h16-finest": ["bar-h16-dx1.0", "bar-h16-dx0.8"],
         "rate-h16": [
@@ -264,6 +276,11 @@ def _within(a, b, tol) -> tuple:
     return d, d <= tol
 
 
+def _counts(n: list) -> str:
+    """One count as it is, several as the list and their mean."""
+    return str(n[0]) if len(n) == 1 else f"{n} (mean {sum(n) / len(n):.2f})"
+
+
 def check(name: str, rows: dict, needed: list) -> dict:
     """The verdict of one trend: {"trend", "passed", "what"} from the rows of its cases
     (``needed``, as :func:`trends` lists them)."""
@@ -318,14 +335,23 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"tolerance {RATE_TOLERANCE:.0%}"
         )
     elif name in ("spacing-h16", "spacing-h16-fine", "spacing-h16-finest"):
-        a, b = (rows[c] for c in needed)
-        dn, okn = _within(b["transverse_cracks"], a["transverse_cracks"], SPACING_TOLERANCE)
-        ds, oks = _within(b["transverse_spacing_mm"], a["transverse_spacing_mm"], SPACING_TOLERANCE)
+        # the cases at the coarser spacing, then as many at the finer (one strength field
+        # each): their mean count and mean spacing
+        half = len(needed) // 2
+        coarse, fine = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
+        n = [[x["transverse_cracks"] for x in side] for side in (coarse, fine)]
+        s = [[x["transverse_spacing_mm"] for x in side] for side in (coarse, fine)]
+        mean_n = [sum(v) / len(v) for v in n]
+        mean_s = [None if None in v else sum(v) / len(v) for v in s]
+        dn, okn = _within(mean_n[1], mean_n[0], SPACING_TOLERANCE)
+        ds, oks = _within(mean_s[1], mean_s[0], SPACING_TOLERANCE)
         ok = okn and oks
+        fields = f", {half} strength fields" if half > 1 else ""
         what = (
-            f"dx {a['spacing_mm']:g} -> {b['spacing_mm']:g} mm: count {a['transverse_cracks']} -> "
-            f"{b['transverse_cracks']} ({_pct(dn)}), mean spacing {_fmt([a['transverse_spacing_mm']])} -> "
-            f"{_fmt([b['transverse_spacing_mm']])} mm ({_pct(ds)}); tolerance {SPACING_TOLERANCE:.0%}"
+            f"dx {coarse[0]['spacing_mm']:g} -> {fine[0]['spacing_mm']:g} mm{fields}: "
+            f"count {_counts(n[0])} -> {_counts(n[1])} ({_pct(dn)}), "
+            f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
+            f"tolerance {SPACING_TOLERANCE:.0%}"
         )
     elif name == "lattice":
         a, b = (rows[c] for c in needed)

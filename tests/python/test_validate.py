@@ -168,16 +168,33 @@ def test_the_damping_trends_compare_seed_means_at_the_converged_ramp():
         assert v["passed"] is passed and "damping 0.6 -> 0.8 at the 1.2 s ramp" in v["what"], v
 
 
-def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings():
-    assert validate.trends(False)["spacing-h16"] == ["bar-h16", "bar-h16-dx1.4"]
+def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings_over_three_strength_fields():
+    assert validate.trends(False)["spacing-h16"] == [
+        "bar-h16",
+        "bar-h16-seed2",
+        "bar-h16-seed3",
+        "bar-h16-dx1.4",
+        "bar-h16-dx1.4-seed2",
+        "bar-h16-dx1.4-seed3",
+    ]
     assert validate.cases(False)["bar-h16-dx1.4"] == ("bar", {"thickness": 16, "spacing": 1.4})
-    for spacing, passed in ((32.0, True), (33.0, False)):  # 28.5 mm at 2 mm: +12 % passes, +16 % fails
-        spec = {
-            "coarse": ("bar", 16, 5, {"spacing_mm": 28.5}),
-            "fine": ("bar", 16, 5, {"spacing_mm": spacing}),
-        }
-        v = validate.check("spacing-h16", rows(spec), ["coarse", "fine"])
-        assert v["passed"] is passed and "count 5 -> 5" in v["what"], v
+    assert validate.cases(False)["bar-h16-seed3"] == ("bar", {"thickness": 16, "seed": 3})
+    seed3 = {"thickness": 16, "spacing": 1.4, "seed": 3}
+    assert validate.cases(False)["bar-h16-dx1.4-seed3"] == ("bar", seed3)
+    needed = ["c0", "c1", "c2", "f0", "f1", "f2"]
+    # the means: 5, 4, 5 cracks (4.67) against 4, 4, 4 is -14 % and passes, 4, 4, 3 (-21 %)
+    # fails, though one field goes from 5 to 3 cracks in both
+    for fine, passed in (([4, 4, 4], True), ([4, 4, 3], False)):
+        spec = {f"c{k}": ("bar", 16, n, {"spacing_mm": 28.5}) for k, n in enumerate([5, 4, 5])}
+        spec.update({f"f{k}": ("bar", 16, n, {"spacing_mm": 30.0}) for k, n in enumerate(fine)})
+        v = validate.check("spacing-h16", rows(spec), needed)
+        assert v["passed"] is passed and "3 strength fields" in v["what"] and "(mean 4.67)" in v["what"], v
+    # the mean spacing: 28.5 mm at 2 mm, +12 % passes, +16 % fails
+    for spacing, passed in ((32.0, True), (33.0, False)):
+        spec = {f"c{k}": ("bar", 16, 5, {"spacing_mm": 28.5}) for k in range(3)}
+        spec.update({f"f{k}": ("bar", 16, 5, {"spacing_mm": spacing}) for k in range(3)})
+        v = validate.check("spacing-h16", rows(spec), needed)
+        assert v["passed"] is passed, v
 
 
 def test_the_finer_spacing_trend_compares_the_16_mm_bar_at_1_4_and_1_mm():
