@@ -29,9 +29,8 @@ The trends (the name, what is asserted, and its tolerance):
   mean signed angle is within 5 degrees of 0 at both (the strength field makes cracks
   meander, by some 10 degrees either way, whatever the lattice).
 
-- ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on two
-  strength fields (the 0.6 s cases take some two hours of one thread each): the mean count
-  and mean spacing over the fields within 10 %;
+- ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on the
+  strength fields 1, 2 and 3: the mean count and mean spacing over the fields within 10 %;
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
   and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
   dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
@@ -115,6 +114,7 @@ def cases(quick: bool) -> dict:
     # and on a second strength field
     c["bar-h16-dx1.4-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 2})
+    c["bar-h16-dx1.4-ramp0.6-seed3"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 3})
     # the 16 mm bar at dx = 2 and 1.4 mm on the strength fields 2 and 3 (the spacing trend
     # compares means over three fields, as the rate trends do)
     c["bar-h16-seed2"] = ("bar", {"thickness": 16, "seed": 2})
@@ -171,8 +171,10 @@ def trends(quick: bool) -> dict:
         "rate-h16": [
             "bar-h16-dx1.4",
             "bar-h16-dx1.4-seed2",
+            "bar-h16-dx1.4-seed3",
             "bar-h16-dx1.4-ramp0.6",
             "bar-h16-dx1.4-ramp0.6-seed2",
+            "bar-h16-dx1.4-ramp0.6-seed3",
         ],
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),

@@ -211,16 +211,19 @@ def test_the_finer_spacing_trend_compares_the_16_mm_bar_at_1_4_and_1_mm():
         assert v["passed"] is passed and f"count 5 -> {count}" in v["what"], v
 
 
-def test_the_16_mm_rate_pair_is_two_strength_fields_at_dx_1_4():
+def test_the_16_mm_rate_pair_is_three_strength_fields_at_dx_1_4():
     assert validate.trends(False)["rate-h16"] == [
         "bar-h16-dx1.4",
         "bar-h16-dx1.4-seed2",
+        "bar-h16-dx1.4-seed3",
         "bar-h16-dx1.4-ramp0.6",
         "bar-h16-dx1.4-ramp0.6-seed2",
+        "bar-h16-dx1.4-ramp0.6-seed3",
     ]
     opts = {"thickness": 16, "spacing": 1.4, "duration": 0.6}
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6"] == ("bar", opts)
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6-seed2"] == ("bar", dict(opts, seed=2))
+    assert validate.cases(False)["bar-h16-dx1.4-ramp0.6-seed3"] == ("bar", dict(opts, seed=3))
     seed2 = {"thickness": 16, "spacing": 1.4, "seed": 2}
     assert validate.cases(False)["bar-h16-dx1.4-seed2"] == ("bar", seed2)
     # the mean over the fields: 5 and 4 -> 5 and 5 is 4.5 -> 5.0, +11.1 %, outside 10 %
