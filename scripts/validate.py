@@ -278,6 +278,21 @@ def _within(a, b, tol) -> tuple:
     return d, d <= tol
 
 
+def _compare_halves(rows: dict, needed: list, tol: float):
+    """The first half of the cases against the second (one strength field each): the half's
+    size, the two lists of rows, their counts, mean counts and mean spacings, the relative
+    changes of the two means, and whether both are within tol."""
+    half = len(needed) // 2
+    sides = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
+    n = [[x["transverse_cracks"] for x in side] for side in sides]
+    s = [[x["transverse_spacing_mm"] for x in side] for side in sides]
+    mean_n = [sum(v) / len(v) for v in n]
+    mean_s = [None if None in v else sum(v) / len(v) for v in s]
+    dn, okn = _within(mean_n[1], mean_n[0], tol)
+    ds, oks = _within(mean_s[1], mean_s[0], tol)
+    return half, sides, n, mean_n, mean_s, (dn, ds), okn and oks
+
+
 def _counts(n: list) -> str:
     """One count as it is, several as the list and their mean."""
     return str(n[0]) if len(n) == 1 else f"{n} (mean {sum(n) / len(n):.2f})"
@@ -314,8 +329,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"(each >= {MIN_DEGREE3_FRACTION:g})"
             )
     elif name in ("rate", "rate-slower", "rate-slowest", "rate-h16", "damping-lower", "damping-higher"):
-        half = len(needed) // 2
-        fast, slow = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
+        half, (fast, slow), n, mean_n, mean_s, (dn, ds), ok = _compare_halves(rows, needed, RATE_TOLERANCE)
         if name.startswith("damping"):
             change = (
                 f"damping {fast[0]['damping']:g} -> {slow[0]['damping']:g} at the "
@@ -323,13 +337,6 @@ def check(name: str, rows: dict, needed: list) -> dict:
             )
         else:
             change = f"ramp {fast[0]['duration_s']:g} -> {slow[0]['duration_s']:g} s"
-        n = [[x["transverse_cracks"] for x in side] for side in (fast, slow)]
-        s = [[x["transverse_spacing_mm"] for x in side] for side in (fast, slow)]
-        mean_n = [sum(v) / len(v) for v in n]
-        mean_s = [None if None in v else sum(v) / len(v) for v in s]
-        dn, okn = _within(mean_n[1], mean_n[0], RATE_TOLERANCE)
-        ds, oks = _within(mean_s[1], mean_s[0], RATE_TOLERANCE)
-        ok = okn and oks
         what = (
             f"{change}, {half} strength field{'s' if half > 1 else ''}: counts "
             f"{n[0]} -> {n[1]}, mean {_fmt(mean_n[:1], 2)} -> {_fmt(mean_n[1:], 2)} ({_pct(dn)}); "
@@ -337,17 +344,9 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"tolerance {RATE_TOLERANCE:.0%}"
         )
     elif name in ("spacing-h16", "spacing-h16-fine", "spacing-h16-finest"):
-        # the cases at the coarser spacing, then as many at the finer (one strength field
-        # each): their mean count and mean spacing
-        half = len(needed) // 2
-        coarse, fine = [rows[c] for c in needed[:half]], [rows[c] for c in needed[half:]]
-        n = [[x["transverse_cracks"] for x in side] for side in (coarse, fine)]
-        s = [[x["transverse_spacing_mm"] for x in side] for side in (coarse, fine)]
-        mean_n = [sum(v) / len(v) for v in n]
-        mean_s = [None if None in v else sum(v) / len(v) for v in s]
-        dn, okn = _within(mean_n[1], mean_n[0], SPACING_TOLERANCE)
-        ds, oks = _within(mean_s[1], mean_s[0], SPACING_TOLERANCE)
-        ok = okn and oks
+        # the cases at the coarser spacing, then as many at the finer (one strength field each)
+        compared = _compare_halves(rows, needed, SPACING_TOLERANCE)
+        half, (coarse, fine), n, mean_n, mean_s, (dn, ds), ok = compared
         fields = f", {half} strength fields" if half > 1 else ""
         what = (
             f"dx {coarse[0]['spacing_mm']:g} -> {fine[0]['spacing_mm']:g} mm{fields}: "
