@@ -447,10 +447,10 @@ def _blocks(materials, steps=12):
 
 
 def test_pairs_of_different_materials_keep_their_own_constants_in_one_pair_list():
-    # SphStressEngine keeps one entry of pair constants (h, kernel, sound speed, W(dx),
-    # viscosity, artificial stress exponent, hourglass stiffness) for all pairs that have the
-    # same: two blocks of different materials in one scene, their pairs in two chunks of the
-    # list (two threads), each move as the block alone does, bit for bit.
+    # SphStressEngine copies each pair's constants (h, kernel, sound speed, W(dx), viscosity,
+    # artificial stress exponent, hourglass stiffness) from its SphPhys into its pair list:
+    # two blocks of different materials in one scene, their pairs in two chunks of the list
+    # (two threads), each move as the block alone does, bit for bit.
     a = hs.material(young=2e6, viscosityAlpha=1.0, hourglassControl=0.05, artificialStressExponent=2.55)
     b = hs.material(young=4e6, viscosityAlpha=0.3, hourglassControl=0.2, artificialStressExponent=4.0)
     (together_a, together_b), pairs = _blocks([a, b])
