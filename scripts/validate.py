@@ -75,7 +75,7 @@ _spec.loader.exec_module(study)
 RATE_TOLERANCE = 0.10
 PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-24-h16-fields.json"
 LATTICE_TOLERANCE = 0.15
-SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, and 1.4 and 1 mm
+SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, 1.4 and 1 mm, and 1 and 0.8 mm
 ANGLE_TOLERANCE_DEG = 5.0
 MIN_CLODS = 3  # a polygonal network: several clods ...
 MIN_DEGREE3_FRACTION = 0.5  # ... bounded by cracks that meet mostly at T and Y junctions
@@ -131,19 +131,21 @@ def cases(quick: bool) -> dict:
     return c
 
 
+def strength_fields(name: str) -> list:
+    """A case on the strength fields 1, 2 and 3 (the case names of cases())."""
+    return [name, f"{name}-seed2", f"{name}-seed3"]
+
+
 def ramp_fields(ramp: str) -> list:
     """The default bar's cases at a ramp ("0.3", the default, "0.6", "1.2", "2.4") on the strength
     fields 1, 2 and 3."""
-    name = "bar-h8" if ramp == "0.3" else f"bar-h8-ramp{ramp}"
-    return [name, f"{name}-seed2", f"{name}-seed3"]
+    return strength_fields("bar-h8" if ramp == "0.3" else f"bar-h8-ramp{ramp}")
 
 
 def damping_fields(damping: str) -> list:
     """The default bar's cases at the converged ramp (1.2 s) and a damping ("0.6", the
     default, "0.3", "0.8") on the strength fields 1, 2 and 3."""
-    return ramp_fields("1.2") if damping == "0.6" else [
-        f"bar-h8-ramp1.2-damping{damping}" + s for s in ("", "-seed2", "-seed3")
-    ]
+    return ramp_fields("1.2") if damping == "0.6" else strength_fields(f"bar-h8-ramp1.2-damping{damping}")
 
 
 def trends(quick: bool) -> dict:
@@ -158,24 +160,10 @@ def trends(quick: bool) -> dict:
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
         "lattice": ["bar-h8", "bar-h8-lattice45"],
-        "spacing-h16": [
-            "bar-h16",
-            "bar-h16-seed2",
-            "bar-h16-seed3",
-            "bar-h16-dx1.4",
-            "bar-h16-dx1.4-seed2",
-            "bar-h16-dx1.4-seed3",
-        ],
+        "spacing-h16": strength_fields("bar-h16") + strength_fields("bar-h16-dx1.4"),
         "spacing-h16-fine": ["bar-h16-dx1.4", "bar-h16-dx1.0"],
         "spacing-h16-finest": ["bar-h16-dx1.0", "bar-h16-dx0.8"],
-        "rate-h16": [
-            "bar-h16-dx1.4",
-            "bar-h16-dx1.4-seed2",
-            "bar-h16-dx1.4-seed3",
-            "bar-h16-dx1.4-ramp0.6",
-            "bar-h16-dx1.4-ramp0.6-seed2",
-            "bar-h16-dx1.4-ramp0.6-seed3",
-        ],
+        "rate-h16": strength_fields("bar-h16-dx1.4") + strength_fields("bar-h16-dx1.4-ramp0.6"),
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
