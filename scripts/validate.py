@@ -77,6 +77,10 @@ PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-24-h16-fields.json"
 LATTICE_TOLERANCE = 0.15
 SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, 1.4 and 1 mm, and 1 and 0.8 mm
 ANGLE_TOLERANCE_DEG = 5.0
+# The ramp [s] of the bar cases that name none: the thickness, strength-field, damping,
+# lattice, spacing and base studies ran at it, before the loading-rate study made 1.2 s,
+# where doubling the ramp moves the pattern by less than 10 %, the bar's default.
+FAST_RAMP = 0.3
 MIN_CLODS = 3  # a polygonal network: several clods ...
 MIN_DEGREE3_FRACTION = 0.5  # ... bounded by cracks that meet mostly at T and Y junctions
 
@@ -85,7 +89,7 @@ def cases(quick: bool) -> dict:
     """name -> (kind, options of the script's command line, in its units: mm, s, degrees)."""
     if quick:
         # 3 mm: 3, 4 and 5 layers of the full bar
-        base = {"spacing": 3, "vtk-frames": 0}
+        base = {"spacing": 3, "vtk-frames": 0, "duration": FAST_RAMP}
         return {f"bar-h{h}": ("bar", dict(base, thickness=h)) for h in (9, 12, 15)}
     c = {f"bar-h{h}": ("bar", {"thickness": h}) for h in (8, 12, 16)}
     c.update({f"disc-h{h}": ("disc", {"thickness": h}) for h in (4, 8, 16)})
@@ -128,6 +132,9 @@ def cases(quick: bool) -> dict:
     c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
+    for kind, opts in c.values():
+        if kind == "bar":
+            opts.setdefault("duration", FAST_RAMP)
     return c
 
 

@@ -3,12 +3,13 @@
     build/yade-hmsph -j2 -n -x bench/yade/engine_times.py --threads 2 --first 1500 --last 1800 \\
         --json /tmp/times.json [-- werribee.py options, e.g. --thickness 16 --spacing 1.4]
 
-Builds the bar as `scripts/werribee.py` does (its defaults, VTK off), runs to step
+Builds the bar as `scripts/werribee.py` does (its defaults but the 0.3 s ramp of the
+measurements in doc/performance.md, VTK off), runs to step
 --first untimed, then steps --first to --last with `O.timingEnabled` and prints each
 engine's time per step (Engine.execTime), their sum and the wall time per step, then
 the interactions at the end by kind (real; candidates of the collider within the kernel
 support, those cut by a fracture and any other, and beyond it). Steps
-1500-1800 of the default bar are in its cracking phase (some 4700 particles cracked,
+1500-1800 of the 8 mm bar at that ramp are in its cracking phase (some 4700 particles cracked,
 2300 fully fractured). Run two plugins one after the other, alternating, to compare them:
 on a shared machine only runs taken side by side compare.
 """
@@ -72,7 +73,7 @@ def main(argv):
     o = parse(argv)
     out = "/tmp/hmsph-engine-times"
     opts = hmsph.runs.parse_options(
-        "bar", ["--threads", str(o.threads), "--vtk-frames", "0", "--out", out] + o.bar
+        "bar", ["--threads", str(o.threads), "--vtk-frames", "0", "--duration", "0.3", "--out", out] + o.bar
     )
     setup = hmsph.runs.prepare("bar", opts)
     if setup.steps_estimate < o.last:

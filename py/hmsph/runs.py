@@ -84,7 +84,6 @@ SHRINKAGE_FORMS = ("eigenstrain", "stress")  # SphShrinkageEngine.form
 _COMMON = {
     "spacing": 0.002,  # m, particle spacing dx
     "gwc": 80.0,  # % water content (Werribee clay; density of the disc)
-    "duration": 0.3,  # s, ramp time of the shrinkage (simulated, mass-scaled)
     "hold": 0.0,  # s, held at the final shrinkage afterwards
     "damping": 0.6,  # NewtonIntegrator local damping
     "density_scale": 4.0,  # mass scaling: density x k, dt x sqrt(k)
@@ -109,7 +108,10 @@ _COMMON = {
 
 #: Defaults of the command line and of :func:`run`, per kind (SI units).
 DEFAULTS = {
-    "bar": dict(_COMMON, length=0.25, width=0.03, thickness=0.008, shrinkage=-0.05, duration=0.3),
+    # duration: the ramp time of the shrinkage [s] (simulated, mass-scaled). The bar's is the
+    # ramp at which doubling it moves its mean crack count and spacing by less than 10 %
+    # (41 p-wave transits along the bar, doc/validation.md "Loading rate").
+    "bar": dict(_COMMON, length=0.25, width=0.03, thickness=0.008, shrinkage=-0.05, duration=1.2),
     "disc": dict(
         _COMMON,
         diameter=0.064,

@@ -123,3 +123,17 @@ def test_cases_without_a_folder_come_from_the_earlier_study(tmp_path):
     assert study.with_previous(now, cases, earlier, failed=[])["dry-h16"]["from_results"] == "0123abc"
     # a case that failed now is not replaced by its earlier row
     assert "dry-h8" not in study.with_previous(now, cases, earlier, failed=["dry-h8"])
+
+
+def test_every_dried_bar_names_the_mechanical_time_its_recorded_results_ran_at():
+    # the bar's default ramp is not the drying study's clock: each bar case gives its own,
+    # 0.3 s but for the finer clock, as its recorded results ran
+    import json
+
+    cases = study.cases()
+    recorded = {r["case"]: r for r in json.loads(study.PREVIOUS_RESULTS.read_text())["rows"]}
+    bars = [name for name, (kind, _) in cases.items() if kind == "bar"]
+    assert len(bars) == 11 and all(name in recorded for name in bars)
+    for name in bars:
+        assert recorded[name]["duration_s"] == cases[name][1]["duration"], name
+    assert {cases[name][1]["duration"] for name in bars} == {0.3, 0.6}

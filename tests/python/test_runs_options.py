@@ -31,7 +31,7 @@ def test_default_bar_setup():
     assert s.base_material.young == pytest.approx(0.3341e6, rel=1e-3)
     # dt = C h / c_p; mass scaling x4 doubles it
     assert s.dt_estimate == pytest.approx(0.3 * 1.3 * 0.002 / s.material.p_wave_speed)
-    assert 3000 < s.steps_estimate < 3600
+    assert 12600 < s.steps_estimate < 14400  # the 1.2 s ramp at dt ~ 9.1e-5 s
     assert s.shrinkage_top == s.shrinkage_bottom == -0.05
     assert s.opts["out"].endswith("werribee-h8-dx2")
 

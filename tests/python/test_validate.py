@@ -88,6 +88,23 @@ def test_the_rate_trends_need_three_strength_fields_per_ramp():
     assert c["bar-h8-ramp2.4-seed3"] == ("bar", {"thickness": 8, "duration": 2.4, "seed": 3})
 
 
+def test_every_bar_case_names_the_ramp_its_recorded_results_ran_at():
+    # The bar's default ramp is no longer that of the thickness, lattice, spacing and base
+    # cases: each case gives its ramp, and the earlier results (the rows that stand in for
+    # cases not run again) ran at the ramp the case gives, 0.3 s where it names no other.
+    c = validate.cases(False)
+    rows_ = {r["case"]: r for r in json.loads(validate.PREVIOUS.read_text())["rows"]}
+    bars = [name for name, (kind, _) in c.items() if kind == "bar"]
+    assert all("duration" in c[name][1] for name in bars)
+    recorded = [name for name in bars if name in rows_]
+    assert recorded == bars  # every bar case has a recorded result
+    for name in recorded:
+        assert rows_[name]["duration_s"] == c[name][1]["duration"], name
+    assert c["bar-h8"][1]["duration"] == validate.FAST_RAMP == 0.3
+    assert c["bar-h8-ramp1.2"][1]["duration"] == 1.2
+    assert all(opts["duration"] == 0.3 for _, opts in validate.cases(True).values())
+
+
 def test_lattice_trend_checks_the_crack_angles():
     # mean |angle| 2.0 and 6.9 (5 % apart), signed means half of them
     r = rows({"a": ("bar", 8, 11, {"angle": 2.0}), "b": ("bar", 8, 11, {"angle": 6.9, "lattice": 45})})
@@ -177,9 +194,10 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings_over_three_str
         "bar-h16-dx1.4-seed2",
         "bar-h16-dx1.4-seed3",
     ]
-    assert validate.cases(False)["bar-h16-dx1.4"] == ("bar", {"thickness": 16, "spacing": 1.4})
-    assert validate.cases(False)["bar-h16-seed3"] == ("bar", {"thickness": 16, "seed": 3})
-    seed3 = {"thickness": 16, "spacing": 1.4, "seed": 3}
+    c = validate.cases(False)
+    assert c["bar-h16-dx1.4"] == ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.3})
+    assert validate.cases(False)["bar-h16-seed3"] == ("bar", {"thickness": 16, "seed": 3, "duration": 0.3})
+    seed3 = {"thickness": 16, "spacing": 1.4, "seed": 3, "duration": 0.3}
     assert validate.cases(False)["bar-h16-dx1.4-seed3"] == ("bar", seed3)
     needed = ["c0", "c1", "c2", "f0", "f1", "f2"]
     # the means: 5, 4, 5 cracks (4.67) against 4, 4, 4 is -14 % and passes, 4, 4, 3 (-21 %)
@@ -200,8 +218,9 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings_over_three_str
 def test_the_finer_spacing_trend_compares_the_16_mm_bar_at_1_4_and_1_mm():
     assert validate.trends(False)["spacing-h16-fine"] == ["bar-h16-dx1.4", "bar-h16-dx1.0"]
     assert validate.trends(False)["spacing-h16-finest"] == ["bar-h16-dx1.0", "bar-h16-dx0.8"]
-    assert validate.cases(False)["bar-h16-dx1.0"] == ("bar", {"thickness": 16, "spacing": 1.0})
-    assert validate.cases(False)["bar-h16-dx0.8"] == ("bar", {"thickness": 16, "spacing": 0.8})
+    c = validate.cases(False)
+    assert c["bar-h16-dx1.0"] == ("bar", {"thickness": 16, "spacing": 1.0, "duration": 0.3})
+    assert c["bar-h16-dx0.8"] == ("bar", {"thickness": 16, "spacing": 0.8, "duration": 0.3})
     for count, passed in ((5, True), (4, False)):  # 5 cracks at 1.4 mm: 4 is -20 %
         spec = {
             "coarse": ("bar", 16, 5, {"spacing_mm": 36.5}),
@@ -224,7 +243,7 @@ def test_the_16_mm_rate_pair_is_three_strength_fields_at_dx_1_4():
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6"] == ("bar", opts)
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6-seed2"] == ("bar", dict(opts, seed=2))
     assert validate.cases(False)["bar-h16-dx1.4-ramp0.6-seed3"] == ("bar", dict(opts, seed=3))
-    seed2 = {"thickness": 16, "spacing": 1.4, "seed": 2}
+    seed2 = {"thickness": 16, "spacing": 1.4, "seed": 2, "duration": 0.3}
     assert validate.cases(False)["bar-h16-dx1.4-seed2"] == ("bar", seed2)
     # the mean over the fields: 5 and 4 -> 5 and 5 is 4.5 -> 5.0, +11.1 %, outside 10 %
     spec = {
