@@ -31,6 +31,7 @@ The trends (the name, what is asserted, and its tolerance):
 
 - ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on the
   strength fields 1, 2 and 3: the mean count and mean spacing over the fields within 10 %;
+  ``rate-h16-slower`` the same from 0.6 to 1.2 s (the bar's default ramp);
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
   and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
   dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
@@ -119,6 +120,12 @@ def cases(quick: bool) -> dict:
     c["bar-h16-dx1.4-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed3"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 3})
+    # and at the default ramp, 1.2 s (some 1 hour of two threads per field)
+    for name in strength_fields("bar-h16-dx1.4-ramp1.2"):
+        opts = {"thickness": 16, "spacing": 1.4, "duration": 1.2}
+        if name.endswith(("seed2", "seed3")):
+            opts["seed"] = int(name[-1])
+        c[name] = ("bar", opts)
     # the 16 mm bar at dx = 2 and 1.4 mm on the strength fields 2 and 3 (the spacing trend
     # compares means over three fields, as the rate trends do)
     c["bar-h16-seed2"] = ("bar", {"thickness": 16, "seed": 2})
@@ -171,6 +178,8 @@ def trends(quick: bool) -> dict:
         "spacing-h16-fine": ["bar-h16-dx1.4", "bar-h16-dx1.0"],
         "spacing-h16-finest": ["bar-h16-dx1.0", "bar-h16-dx0.8"],
         "rate-h16": strength_fields("bar-h16-dx1.4") + strength_fields("bar-h16-dx1.4-ramp0.6"),
+        "rate-h16-slower": strength_fields("bar-h16-dx1.4-ramp0.6")
+        + strength_fields("bar-h16-dx1.4-ramp1.2"),
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -323,7 +332,8 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"; clods {clods} (each >= {MIN_CLODS}), junctions of degree 3 {_fmt(y, 2)} "
                 f"(each >= {MIN_DEGREE3_FRACTION:g})"
             )
-    elif name in ("rate", "rate-slower", "rate-slowest", "rate-h16", "damping-lower", "damping-higher"):
+    elif name in ("rate", "rate-slower", "rate-slowest", "rate-h16", "rate-h16-slower", "damping-lower",
+                  "damping-higher"):
         half, (fast, slow), n, mean_n, mean_s, (dn, ds), ok = _compare_halves(rows, needed, RATE_TOLERANCE)
         if name.startswith("damping"):
             change = (
