@@ -84,10 +84,7 @@ def cases() -> dict:
             kind, opts = c[name]
             c[f"{name}-seed{seed}"] = (kind, {**opts, "seed": seed})
     c.update({f"dry-disc-h{h}": ("disc", {"thickness": h, "drying": None}) for h in (4, 8, 16)})
-    for kind, opts in c.values():  # the bars dried over 0.3 s of mechanical time, the first clock
-        if kind == "bar":
-            opts.setdefault("duration", validate.FAST_RAMP)
-    return c
+    return validate.with_ramp(c)  # the bars dried over 0.3 s of mechanical time, the first clock
 
 
 def clock_cases(duration: str) -> list:

@@ -90,8 +90,8 @@ def cases(quick: bool) -> dict:
     """name -> (kind, options of the script's command line, in its units: mm, s, degrees)."""
     if quick:
         # 3 mm: 3, 4 and 5 layers of the full bar
-        base = {"spacing": 3, "vtk-frames": 0, "duration": FAST_RAMP}
-        return {f"bar-h{h}": ("bar", dict(base, thickness=h)) for h in (9, 12, 15)}
+        base = {"spacing": 3, "vtk-frames": 0}
+        return with_ramp({f"bar-h{h}": ("bar", dict(base, thickness=h)) for h in (9, 12, 15)})
     c = {f"bar-h{h}": ("bar", {"thickness": h}) for h in (8, 12, 16)}
     c.update({f"disc-h{h}": ("disc", {"thickness": h}) for h in (4, 8, 16)})
     c["bar-h8-ramp0.6"] = ("bar", {"thickness": 8, "duration": 0.6})
@@ -120,12 +120,12 @@ def cases(quick: bool) -> dict:
     c["bar-h16-dx1.4-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed3"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 3})
-    # and at the default ramp, 1.2 s (some 1 hour of two threads per field)
-    for name in strength_fields("bar-h16-dx1.4-ramp1.2"):
+    # and at the default ramp, 1.2 s (some 46 minutes of two threads per field)
+    for seed in (1, 2, 3):
         opts = {"thickness": 16, "spacing": 1.4, "duration": 1.2}
-        if name.endswith(("seed2", "seed3")):
-            opts["seed"] = int(name[-1])
-        c[name] = ("bar", opts)
+        if seed > 1:
+            opts["seed"] = seed
+        c["bar-h16-dx1.4-ramp1.2" + (f"-seed{seed}" if seed > 1 else "")] = ("bar", opts)
     # the 16 mm bar at dx = 2 and 1.4 mm on the strength fields 2 and 3 (the spacing trend
     # compares means over three fields, as the rate trends do)
     c["bar-h16-seed2"] = ("bar", {"thickness": 16, "seed": 2})
@@ -139,9 +139,15 @@ def cases(quick: bool) -> dict:
     c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
+    return with_ramp(c)
+
+
+def with_ramp(c: dict, ramp: float = FAST_RAMP) -> dict:
+    """The cases c (name -> (kind, options)), each bar case that names no ramp given
+    ``ramp`` (its options changed in place)."""
     for kind, opts in c.values():
         if kind == "bar":
-            opts.setdefault("duration", FAST_RAMP)
+            opts.setdefault("duration", ramp)
     return c
 
 

@@ -196,9 +196,8 @@ def test_the_spacing_trend_compares_the_16_mm_bar_at_two_spacings_over_three_str
     ]
     c = validate.cases(False)
     assert c["bar-h16-dx1.4"] == ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.3})
-    assert validate.cases(False)["bar-h16-seed3"] == ("bar", {"thickness": 16, "seed": 3, "duration": 0.3})
-    seed3 = {"thickness": 16, "spacing": 1.4, "seed": 3, "duration": 0.3}
-    assert validate.cases(False)["bar-h16-dx1.4-seed3"] == ("bar", seed3)
+    assert c["bar-h16-seed3"] == ("bar", {"thickness": 16, "seed": 3, "duration": 0.3})
+    assert c["bar-h16-dx1.4-seed3"] == ("bar", {"thickness": 16, "spacing": 1.4, "seed": 3, "duration": 0.3})
     needed = ["c0", "c1", "c2", "f0", "f1", "f2"]
     # the means: 5, 4, 5 cracks (4.67) against 4, 4, 4 is -14 % and passes, 4, 4, 3 (-21 %)
     # fails, though one field goes from 5 to 3 cracks in both
