@@ -107,11 +107,8 @@ def cases(quick: bool) -> dict:
     c["bar-h8-damping0.8"] = ("bar", {"thickness": 8, "damping": 0.8})
     # the same at the converged ramp, on the strength fields 1, 2 and 3
     for damping in (0.3, 0.8):
-        for seed in (1, 2, 3):
-            opts = {"thickness": 8, "duration": 1.2, "damping": damping}
-            if seed > 1:
-                opts["seed"] = seed
-            c[f"bar-h8-ramp1.2-damping{damping:g}" + (f"-seed{seed}" if seed > 1 else "")] = ("bar", opts)
+        opts = {"thickness": 8, "duration": 1.2, "damping": damping}
+        bar_on_fields(c, f"bar-h8-ramp1.2-damping{damping:g}", opts)
     c["bar-h8-lattice45"] = ("bar", {"thickness": 8, "lattice-angle": 45})
     # the 16 mm bar at dx = 1.4 mm at two ramps (and a row of the spacing study)
     c["bar-h16-dx1.4"] = ("bar", {"thickness": 16, "spacing": 1.4})
@@ -121,11 +118,7 @@ def cases(quick: bool) -> dict:
     c["bar-h16-dx1.4-ramp0.6-seed2"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 2})
     c["bar-h16-dx1.4-ramp0.6-seed3"] = ("bar", {"thickness": 16, "spacing": 1.4, "duration": 0.6, "seed": 3})
     # and at the default ramp, 1.2 s (some 46 minutes of two threads per field)
-    for seed in (1, 2, 3):
-        opts = {"thickness": 16, "spacing": 1.4, "duration": 1.2}
-        if seed > 1:
-            opts["seed"] = seed
-        c["bar-h16-dx1.4-ramp1.2" + (f"-seed{seed}" if seed > 1 else "")] = ("bar", opts)
+    bar_on_fields(c, "bar-h16-dx1.4-ramp1.2", {"thickness": 16, "spacing": 1.4, "duration": 1.2})
     # the 16 mm bar at dx = 2 and 1.4 mm on the strength fields 2 and 3 (the spacing trend
     # compares means over three fields, as the rate trends do)
     c["bar-h16-seed2"] = ("bar", {"thickness": 16, "seed": 2})
@@ -154,6 +147,13 @@ def with_ramp(c: dict, ramp: float = FAST_RAMP) -> dict:
 def strength_fields(name: str) -> list:
     """A case on the strength fields 1, 2 and 3 (the case names of cases())."""
     return [name, f"{name}-seed2", f"{name}-seed3"]
+
+
+def bar_on_fields(c: dict, name: str, opts: dict) -> None:
+    """Adds to c the bar case ``name`` with ``opts`` on the strength fields 1, 2 and 3
+    (named by :func:`strength_fields`; field 1, the default seed, names no seed)."""
+    for case, seed in zip(strength_fields(name), (1, 2, 3)):
+        c[case] = ("bar", dict(opts, seed=seed) if seed > 1 else dict(opts))
 
 
 def ramp_fields(ramp: str) -> list:
