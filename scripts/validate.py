@@ -19,6 +19,9 @@ The trends (the name, what is asserted, and its tolerance):
   crack intensity factor fall from 4 to 8 to 16 mm, and the top cracks at every thickness;
   ``disc-thickness-dx1`` the same at dx = 1 mm, and each disc's top a polygonal network: at
   least 3 clods, and at least half of the junctions of degree 3;
+- ``disc-rate``: the discs of 4, 8 and 16 mm at dx = 2 mm with their ramp doubled
+  (0.1 -> 0.2 s): each disc's crack length per area and CIF within 10 % (a top that stays
+  whole at both ramps counts as unchanged);
 - ``rate`` and ``rate-slower``: doubling the shrinkage ramp of the default bar (0.3 -> 0.6 s,
   0.6 -> 1.2 s) and ``rate-slowest`` (1.2 -> 2.4 s) moves its crack count and mean spacing,
   each the mean over the strength fields 1, 2 and 3, by at most 10 % (a single field's count
@@ -74,7 +77,7 @@ study = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(study)
 
 RATE_TOLERANCE = 0.10
-PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-24-h16-ramp1.2.json"
+PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-24-disc-rate.json"
 LATTICE_TOLERANCE = 0.15
 SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, 1.4 and 1 mm, and 1 and 0.8 mm
 ANGLE_TOLERANCE_DEG = 5.0
@@ -132,6 +135,8 @@ def cases(quick: bool) -> dict:
     c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
+    # the discs at twice their ramp (0.1 -> 0.2 s)
+    c.update({f"disc-h{h}-ramp0.2": ("disc", {"thickness": h, "duration": 0.2}) for h in (4, 8, 16)})
     return with_ramp(c)
 
 
@@ -168,14 +173,18 @@ def damping_fields(damping: str) -> list:
     return ramp_fields("1.2") if damping == "0.6" else strength_fields(f"bar-h8-ramp1.2-damping{damping}")
 
 
+DISCS = ["disc-h4", "disc-h8", "disc-h16"]  # the discs of 4, 8 and 16 mm at dx = 2 mm
+
+
 def trends(quick: bool) -> dict:
     """name -> the cases it needs."""
     if quick:
         return {"bar-thickness": ["bar-h9", "bar-h12", "bar-h15"]}
     return {
         "bar-thickness": ["bar-h8", "bar-h12", "bar-h16"],
-        "disc-thickness": ["disc-h4", "disc-h8", "disc-h16"],
+        "disc-thickness": DISCS,
         "disc-thickness-dx1": ["disc-h4-dx1", "disc-h8-dx1", "disc-h16-dx1"],
+        "disc-rate": DISCS + [f"{c}-ramp0.2" for c in DISCS],
         "rate": ramp_fields("0.3") + ramp_fields("0.6"),
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
         "rate-slowest": ramp_fields("1.2") + ramp_fields("2.4"),
@@ -288,6 +297,14 @@ def _within(a, b, tol) -> tuple:
     return d, d <= tol
 
 
+def _change(a, b):
+    """|a - b| / b, 0 when both are 0 (a disc whose top stays whole at both ramps), None
+    when only b is 0."""
+    if a == 0 and b == 0:
+        return 0.0
+    return _within(a, b, 0)[0]
+
+
 def _compare_halves(rows: dict, needed: list, tol: float):
     """The first half of the cases against the second (one strength field each): the half's
     size, the two lists of rows, their counts, mean counts and mean spacings, the relative
@@ -338,6 +355,20 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"; clods {clods} (each >= {MIN_CLODS}), junctions of degree 3 {_fmt(y, 2)} "
                 f"(each >= {MIN_DEGREE3_FRACTION:g})"
             )
+    elif name == "disc-rate":
+        # each disc at its ramp, then as many at twice it, in the same order
+        half = len(needed) // 2
+        pairs = [(rows[a], rows[b]) for a, b in zip(needed[:half], needed[half:])]
+        d = [[_change(s[key], f[key]) for f, s in pairs] for key in ("length_per_area_per_m", "cif")]
+        ok = all(x is not None and x <= RATE_TOLERANCE for x in d[0] + d[1])
+        what = (
+            f"ramp {pairs[0][0]['duration_s']:g} -> {pairs[0][1]['duration_s']:g} s, discs of "
+            f"{_fmt([f['thickness_mm'] for f, _ in pairs], 0)} mm: crack length per area "
+            f"{_fmt([f['length_per_area_per_m'] for f, _ in pairs])} -> "
+            f"{_fmt([s['length_per_area_per_m'] for _, s in pairs])} 1/m ({', '.join(map(_pct, d[0]))}), "
+            f"CIF {_fmt([f['cif'] for f, _ in pairs], 3)} -> {_fmt([s['cif'] for _, s in pairs], 3)} "
+            f"({', '.join(map(_pct, d[1]))}); tolerance {RATE_TOLERANCE:.0%} each"
+        )
     elif name in ("rate", "rate-slower", "rate-slowest", "rate-h16", "rate-h16-slower", "damping-lower",
                   "damping-higher"):
         half, (fast, slow), n, mean_n, mean_s, (dn, ds), ok = _compare_halves(rows, needed, RATE_TOLERANCE)

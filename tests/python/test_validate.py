@@ -263,3 +263,34 @@ def test_the_16_mm_rate_pair_is_three_strength_fields_at_dx_1_4():
     spec["b2"] = ("bar", 16, 4, {"spacing_mm": 34.0, "duration": 0.6})
     v = validate.check("rate-h16", rows(spec), ["a", "a2", "b", "b2"])
     assert v["passed"] is True and "(0.0 %)" in v["what"], v
+
+
+def test_the_disc_rate_trend_compares_each_disc_at_twice_its_ramp():
+    needed = validate.trends(False)["disc-rate"]
+    assert needed == validate.DISCS + ["disc-h4-ramp0.2", "disc-h8-ramp0.2", "disc-h16-ramp0.2"]
+    assert validate.DISCS == ["disc-h4", "disc-h8", "disc-h16"]
+    assert validate.cases(False)["disc-h8-ramp0.2"] == ("disc", {"thickness": 8, "duration": 0.2})
+    assert validate.cases(False)["disc-h8"] == ("disc", {"thickness": 8})  # the script's 0.1 s
+
+    def spec(slow_cif, slow_length_8):
+        # crack length per area: 0.03 m x n over 3.2e-3 m^2, so 9.375 n 1/m
+        return {
+            "disc-h4": ("disc", 4, 20, {"cif": 0.30, "duration": 0.1}),
+            "disc-h8": ("disc", 8, 10, {"cif": 0.20, "duration": 0.1}),
+            "disc-h16": ("disc", 16, 0, {"cif": 0.0, "length": 0.0, "duration": 0.1}),
+            "disc-h4-ramp0.2": ("disc", 4, 20, {"cif": 0.30, "duration": 0.2}),
+            "disc-h8-ramp0.2": ("disc", 8, 10, {"cif": slow_cif, "length": slow_length_8, "duration": 0.2}),
+            "disc-h16-ramp0.2": ("disc", 16, 0, {"cif": 0.0, "length": 0.0, "duration": 0.2}),
+        }
+
+    # 8 mm: CIF 0.20 -> 0.219 (+9.5 %), length 0.30 -> 0.327 m (+9 %); the 16 mm top whole at both
+    v = validate.check("disc-rate", rows(spec(0.219, 0.327)), needed)
+    assert v["passed"], v
+    assert "ramp 0.1 -> 0.2 s" in v["what"] and "(0.0 %, 9.0 %, 0.0 %)" in v["what"], v
+    # CIF +12.5 % fails it, and so does a length of +12 % with the CIF unchanged
+    assert not validate.check("disc-rate", rows(spec(0.225, 0.30)), needed)["passed"]
+    assert not validate.check("disc-rate", rows(spec(0.20, 0.336)), needed)["passed"]
+    # a 16 mm top that cracks only at the slower ramp is a change no ratio measures: it fails
+    r = rows(spec(0.20, 0.30))
+    r["disc-h16-ramp0.2"]["cif"] = 0.01
+    assert not validate.check("disc-rate", r, needed)["passed"]
