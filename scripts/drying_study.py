@@ -366,12 +366,7 @@ def main(argv=None) -> int:
     if rows:
         plot(rows, out / "drying-curves.png")
     print(text)
-    for v in verdicts:
-        print(f"{'passed' if v['passed'] else 'FAILED'}: {v['trend']}: {v['what']}")
-    if failed:
-        print(f"cases that did not run: {' '.join(failed)}", file=sys.stderr)
-        return 2
-    return 0 if all(v["passed"] for v in verdicts) else 1
+    return validate.report(verdicts, failed)
 
 
 if __name__ == "__main__":

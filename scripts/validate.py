@@ -551,6 +551,17 @@ def run_cases(all_cases: dict, wanted: list, out: Path, make_command, read_row, 
     return {c: rows[c] for c in all_cases if c in rows}, failed
 
 
+def report(verdicts: list, failed: list) -> int:
+    """Prints each trend's verdict and the cases that did not run; the exit code: 2 when a
+    case did not run, else 1 when a trend failed, else 0."""
+    for v in verdicts:
+        print(f"{'passed' if v['passed'] else 'FAILED'}: {v['trend']}: {v['what']}")
+    if failed:
+        print(f"cases that did not run: {' '.join(failed)}", file=sys.stderr)
+        return 2
+    return 0 if all(v["passed"] for v in verdicts) else 1
+
+
 def main(argv=None) -> int:
     a = argument_parser().parse_args(argv)
     all_cases = cases(a.quick)
@@ -588,12 +599,7 @@ def main(argv=None) -> int:
     trio = [c for t in ("bar-thickness", "disc-thickness") for c in trends(a.quick).get(t, []) if c in rows]
     study.plot([rows[c] for c in trio], out / "thickness.png")
     print(text)
-    for v in verdicts:
-        print(f"{'passed' if v['passed'] else 'FAILED'}: {v['trend']}: {v['what']}")
-    if failed:
-        print(f"cases that did not run: {' '.join(failed)}", file=sys.stderr)
-        return 2
-    return 0 if all(v["passed"] for v in verdicts) else 1
+    return report(verdicts, failed)
 
 
 if __name__ == "__main__":

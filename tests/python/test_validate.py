@@ -294,3 +294,14 @@ def test_the_disc_rate_trend_compares_each_disc_at_twice_its_ramp():
     r = rows(spec(0.20, 0.30))
     r["disc-h16-ramp0.2"]["cif"] = 0.01
     assert not validate.check("disc-rate", r, needed)["passed"]
+
+
+def test_report_prints_the_verdicts_and_gives_the_exit_code(capsys):
+    ok = {"trend": "a", "passed": True, "what": "fine"}
+    bad = {"trend": "b", "passed": False, "what": "off by 12 %"}
+    assert validate.report([ok], []) == 0
+    assert validate.report([ok, bad], []) == 1
+    assert validate.report([ok], ["case-x"]) == 2  # a case that did not run wins over the trends
+    out = capsys.readouterr()
+    assert "passed: a: fine" in out.out and "FAILED: b: off by 12 %" in out.out
+    assert "cases that did not run: case-x" in out.err
