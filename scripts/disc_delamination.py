@@ -57,9 +57,13 @@ def argument_parser():
     p.add_argument("--threads", type=int, default=1, help="OpenMP threads of the runs (default %(default)d)")
     p.add_argument("--frames", type=int, default=10, help="VTK frames per run (default %(default)d)")
     p.add_argument("--from-outputs", action="store_true", help="analyse the runs in --out, run nothing")
-    p.add_argument("--also", nargs="*", default=[], metavar="FOLDER",
-                   help="output folders of other disc runs (scripts/disc.py) to analyse and report "
-                   "(not assert)")
+    p.add_argument(
+        "--also",
+        nargs="*",
+        default=[],
+        metavar="FOLDER",
+        help="output folders of other disc runs (scripts/disc.py) to analyse and report " "(not assert)",
+    )
     return p
 
 
@@ -80,8 +84,10 @@ def run_case(case: str, args, folder: Path):
         strength = np.ones(len(z)) if setup.strength is None else setup.strength.copy()
         strength[lowest] *= BOTTOM_STRENGTH_FACTOR
         setup.strength = strength
-        print(f"{case}: the strengths of the {int(lowest.sum())} particles of the lowest layer "
-              f"x {BOTTOM_STRENGTH_FACTOR:g}")
+        print(
+            f"{case}: the strengths of the {int(lowest.sum())} particles of the lowest layer "
+            f"x {BOTTOM_STRENGTH_FACTOR:g}"
+        )
     runs.start(runs.build(setup))
 
 
@@ -131,24 +137,42 @@ def statements(res: dict) -> list:
     b, s = res["bonded"]["history"], res["strong-bottom"]["history"]
     sb = s["final_layer_fully_fractured"]
     return [
-        ("bonded: the bottom layer's rim is damaged before its centre", b["rim_first"],
-         f"over half of the rim at frame {b['rim_frame']}, of the centre at frame {b['centre_frame']}"),
-        ("bonded: the top's centre peaks below the tensile strength", b["peak_top_centre_stress"] < 1,
-         f"peak {b['peak_top_centre_stress']:.2f} sig_t at a top shrinkage of "
-         f"{100 * b['shrinkage_at_peak']:.2f} %"),
-        ("bonded: the top's centre relaxes to at most half its peak",
-         b["final_top_centre_stress"] <= 0.5 * b["peak_top_centre_stress"],
-         f"{b['final_top_centre_stress']:.2f} sig_t at the end"),
-        ("bonded: the top does not crack", b["final_top_cracked"] < 0.05,
-         f"{100 * b['final_top_cracked']:.1f} % of the top cracked"),
-        ("strong-bottom: the bottom layer does not fracture, one of the three above does",
-         sb[0] < 0.05 and max(sb[1:4]) > 0.3,
-         "fully fractured per layer from the bottom: " + ", ".join(f"{x:.2f}" for x in sb)),
-        ("strong-bottom: the top's centre peaks higher than bonded, below the strength",
-         b["peak_top_centre_stress"] < s["peak_top_centre_stress"] < 1,
-         f"peak {s['peak_top_centre_stress']:.2f} sig_t at {100 * s['shrinkage_at_peak']:.2f} %"),
-        ("strong-bottom: the top does not crack", s["final_top_cracked"] < 0.05,
-         f"{100 * s['final_top_cracked']:.1f} % of the top cracked"),
+        (
+            "bonded: the bottom layer's rim is damaged before its centre",
+            b["rim_first"],
+            f"over half of the rim at frame {b['rim_frame']}, of the centre at frame {b['centre_frame']}",
+        ),
+        (
+            "bonded: the top's centre peaks below the tensile strength",
+            b["peak_top_centre_stress"] < 1,
+            f"peak {b['peak_top_centre_stress']:.2f} sig_t at a top shrinkage of "
+            f"{100 * b['shrinkage_at_peak']:.2f} %",
+        ),
+        (
+            "bonded: the top's centre relaxes to at most half its peak",
+            b["final_top_centre_stress"] <= 0.5 * b["peak_top_centre_stress"],
+            f"{b['final_top_centre_stress']:.2f} sig_t at the end",
+        ),
+        (
+            "bonded: the top does not crack",
+            b["final_top_cracked"] < 0.05,
+            f"{100 * b['final_top_cracked']:.1f} % of the top cracked",
+        ),
+        (
+            "strong-bottom: the bottom layer does not fracture, one of the three above does",
+            sb[0] < 0.05 and max(sb[1:4]) > 0.3,
+            "fully fractured per layer from the bottom: " + ", ".join(f"{x:.2f}" for x in sb),
+        ),
+        (
+            "strong-bottom: the top's centre peaks higher than bonded, below the strength",
+            b["peak_top_centre_stress"] < s["peak_top_centre_stress"] < 1,
+            f"peak {s['peak_top_centre_stress']:.2f} sig_t at {100 * s['shrinkage_at_peak']:.2f} %",
+        ),
+        (
+            "strong-bottom: the top does not crack",
+            s["final_top_cracked"] < 0.05,
+            f"{100 * s['final_top_cracked']:.1f} % of the top cracked",
+        ),
     ]
 
 
@@ -168,10 +192,14 @@ def plot(res: dict, path: Path):
         ax[1].plot(shr, rim, "r" + style, label=f"{case}: bottom rim (r > 0.8 R)")
         ax[1].plot(shr, centre, "g" + style, label=f"{case}: bottom centre (r < 0.4 R)")
     ax[0].axhline(1, color="grey", lw=0.8)
-    ax[0].set(xlabel="shrinkage of the top layer [%]", ylabel="in-plane stress / tensile strength",
-              title="mean in-plane stress within R / 2")
-    ax[1].set(xlabel="shrinkage of the top layer [%]", ylabel="fraction damaged",
-              title="damage of the bottom layer")
+    ax[0].set(
+        xlabel="shrinkage of the top layer [%]",
+        ylabel="in-plane stress / tensile strength",
+        title="mean in-plane stress within R / 2",
+    )
+    ax[1].set(
+        xlabel="shrinkage of the top layer [%]", ylabel="fraction damaged", title="damage of the bottom layer"
+    )
     for a in ax:
         a.legend(fontsize=7)
     fig.tight_layout()

@@ -149,8 +149,14 @@ def check(name: str, rows: dict, needed: list) -> dict:
                 f"{c} {depth[k]:.0f} mm at {t[k]:.2f} h -> {depth[-1]:.0f} mm at {t[deepest]:.2f} h"
                 + ("" if monotone else " (not monotone)")
             )
-        return {"trend": name, "cases": needed, "passed": ok, "what": "crack depth from the top, when "
-                "a crack first reaches down from it -> its largest: " + ", ".join(parts), "values": values}
+        return {
+            "trend": name,
+            "cases": needed,
+            "passed": ok,
+            "what": "crack depth from the top, when "
+            "a crack first reaches down from it -> its largest: " + ", ".join(parts),
+            "values": values,
+        }
     if name == "drying-clock":
         per = {}
         for duration in ("0.3", "0.6"):

@@ -369,8 +369,15 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"CIF {_fmt([f['cif'] for f, _ in pairs], 3)} -> {_fmt([s['cif'] for _, s in pairs], 3)} "
             f"({', '.join(map(_pct, d[1]))}); tolerance {RATE_TOLERANCE:.0%} each"
         )
-    elif name in ("rate", "rate-slower", "rate-slowest", "rate-h16", "rate-h16-slower", "damping-lower",
-                  "damping-higher"):
+    elif name in (
+        "rate",
+        "rate-slower",
+        "rate-slowest",
+        "rate-h16",
+        "rate-h16-slower",
+        "damping-lower",
+        "damping-higher",
+    ):
         half, (fast, slow), n, mean_n, mean_s, (dn, ds), ok = _compare_halves(rows, needed, RATE_TOLERANCE)
         if name.startswith("damping"):
             change = (

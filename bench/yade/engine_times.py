@@ -96,21 +96,36 @@ def main(argv):
     for name, ms in engines.items():
         print(f"{name:<24s} {ms:8.2f} ms/step")
     total = sum(engines.values())
-    print(f"{'sum':<24s} {total:8.2f} ms/step; wall {wall * 1e3 / n:.2f} ms/step; "
-          f"{len(O.interactions)} interactions, {len(O.bodies)} bodies")
-    print(f"pair list collected anew in {collections} of the {n} steps (kept in the others); "
-          f"{added} pairs made added to the kept list")
+    print(
+        f"{'sum':<24s} {total:8.2f} ms/step; wall {wall * 1e3 / n:.2f} ms/step; "
+        f"{len(O.interactions)} interactions, {len(O.bodies)} bodies"
+    )
+    print(
+        f"pair list collected anew in {collections} of the {n} steps (kept in the others); "
+        f"{added} pairs made added to the kept list"
+    )
     kinds = interaction_kinds(O)
-    print("interactions at the end: {real} real, {cut} cut within the support, {other} other within it, "
-          "{beyond} beyond it".format(**kinds))
+    print(
+        "interactions at the end: {real} real, {cut} cut within the support, {other} other within it, "
+        "{beyond} beyond it".format(**kinds)
+    )
     if o.json:
         with open(o.json, "w") as f:
-            record = {"commit": hmsph.framework.summary.commit(HERE), "plugin": run.plugin,
-                      "threads": o.threads, "steps": [o.first, o.last], "bar": o.bar, "ms_per_step": engines,
-                      "sum_ms_per_step": total, "wall_ms_per_step": wall * 1e3 / n,
-                      "interactions": len(O.interactions), "bodies": len(O.bodies),
-                      "interaction_kinds": kinds, "pair_collections": collections,
-                      "pairs_added": added}
+            record = {
+                "commit": hmsph.framework.summary.commit(HERE),
+                "plugin": run.plugin,
+                "threads": o.threads,
+                "steps": [o.first, o.last],
+                "bar": o.bar,
+                "ms_per_step": engines,
+                "sum_ms_per_step": total,
+                "wall_ms_per_step": wall * 1e3 / n,
+                "interactions": len(O.interactions),
+                "bodies": len(O.bodies),
+                "interaction_kinds": kinds,
+                "pair_collections": collections,
+                "pairs_added": added,
+            }
             json.dump(record, f, indent=1)
 
 

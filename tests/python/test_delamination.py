@@ -108,10 +108,18 @@ def test_the_script_s_statements_pass_on_the_measured_pattern_and_fail_when_the_
     spec.loader.exec_module(script)
 
     def case(peak, final, cracked, layers, rim=1, centre=3):
-        return {"history": {"peak_top_centre_stress": peak, "shrinkage_at_peak": -0.0072,
-                            "final_top_centre_stress": final, "rim_frame": rim, "centre_frame": centre,
-                            "rim_first": rim < centre, "final_top_cracked": cracked,
-                            "final_layer_fully_fractured": layers}}
+        return {
+            "history": {
+                "peak_top_centre_stress": peak,
+                "shrinkage_at_peak": -0.0072,
+                "final_top_centre_stress": final,
+                "rim_frame": rim,
+                "centre_frame": centre,
+                "rim_first": rim < centre,
+                "final_top_cracked": cracked,
+                "final_layer_fully_fractured": layers,
+            }
+        }
 
     res = {
         "bonded": case(0.57, 0.10, 0.0, [0.83, 0, 0, 0]),
@@ -120,7 +128,9 @@ def test_the_script_s_statements_pass_on_the_measured_pattern_and_fail_when_the_
     assert all(ok for _, ok, _ in script.statements(res))
     res["bonded"] = case(1.19, 1.02, 0.16, [0.53, 0, 0, 0])  # the 8 mm disc: its top cracks
     failed = [text for text, ok, _ in script.statements(res) if not ok]
-    assert failed == ["bonded: the top's centre peaks below the tensile strength",
-                      "bonded: the top's centre relaxes to at most half its peak",
-                      "bonded: the top does not crack",
-                      "strong-bottom: the top's centre peaks higher than bonded, below the strength"]
+    assert failed == [
+        "bonded: the top's centre peaks below the tensile strength",
+        "bonded: the top's centre relaxes to at most half its peak",
+        "bonded: the top does not crack",
+        "strong-bottom: the top's centre peaks higher than bonded, below the strength",
+    ]

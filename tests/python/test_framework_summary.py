@@ -100,8 +100,12 @@ def test_commit_names_the_checkout_and_its_changes(tmp_path):
     (tmp_path / "a.txt").write_text("one\n")
     git("add", "a.txt")
     git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "first")
-    head = subprocess.run(["git", "-C", str(tmp_path), "rev-parse", "--short", "HEAD"],
-                          capture_output=True, text=True, check=True).stdout.strip()
+    head = subprocess.run(
+        ["git", "-C", str(tmp_path), "rev-parse", "--short", "HEAD"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
     assert summary.commit(tmp_path) == head and len(head) >= 7
     (tmp_path / "new.txt").write_text("untracked\n")
     assert summary.commit(tmp_path) == head  # untracked files are no change

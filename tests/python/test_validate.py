@@ -81,8 +81,14 @@ def test_rate_trends_compare_the_means_over_three_strength_fields(trend, slow, p
 
 def test_the_rate_trends_need_three_strength_fields_per_ramp():
     t = validate.trends(False)
-    assert t["rate-slowest"] == ["bar-h8-ramp1.2", "bar-h8-ramp1.2-seed2", "bar-h8-ramp1.2-seed3",
-                                 "bar-h8-ramp2.4", "bar-h8-ramp2.4-seed2", "bar-h8-ramp2.4-seed3"]
+    assert t["rate-slowest"] == [
+        "bar-h8-ramp1.2",
+        "bar-h8-ramp1.2-seed2",
+        "bar-h8-ramp1.2-seed3",
+        "bar-h8-ramp2.4",
+        "bar-h8-ramp2.4-seed2",
+        "bar-h8-ramp2.4-seed3",
+    ]
     c = validate.cases(False)
     assert all(name in c for name in t["rate"] + t["rate-slower"] + t["rate-slowest"])
     assert c["bar-h8-ramp2.4-seed3"] == ("bar", {"thickness": 8, "duration": 2.4, "seed": 3})
@@ -169,9 +175,14 @@ def test_previous_rows_stand_in_for_missing_cases_and_are_marked(tmp_path):
 
 def test_the_damping_trends_compare_seed_means_at_the_converged_ramp():
     t, c = validate.trends(False), validate.cases(False)
-    assert t["damping-higher"] == ["bar-h8-ramp1.2", "bar-h8-ramp1.2-seed2", "bar-h8-ramp1.2-seed3",
-                                   "bar-h8-ramp1.2-damping0.8", "bar-h8-ramp1.2-damping0.8-seed2",
-                                   "bar-h8-ramp1.2-damping0.8-seed3"]
+    assert t["damping-higher"] == [
+        "bar-h8-ramp1.2",
+        "bar-h8-ramp1.2-seed2",
+        "bar-h8-ramp1.2-seed3",
+        "bar-h8-ramp1.2-damping0.8",
+        "bar-h8-ramp1.2-damping0.8-seed2",
+        "bar-h8-ramp1.2-damping0.8-seed3",
+    ]
     assert all(name in c for name in t["damping-lower"] + t["damping-higher"])
     seed2 = {"thickness": 8, "duration": 1.2, "damping": 0.3, "seed": 2}
     assert c["bar-h8-ramp1.2-damping0.3-seed2"] == ("bar", seed2)
@@ -179,8 +190,12 @@ def test_the_damping_trends_compare_seed_means_at_the_converged_ramp():
     # 7, 7, 7 at damping 0.6 (21): 8, 7, 8 (23, +9.5 %) passes, 8, 8, 8 (24, +14 %) fails
     for other, passed in (((8, 7, 8), True), ((8, 8, 8), False)):
         spec = {f"f{k}": ("bar", 8, 7, {"spacing_mm": 25.0, "duration": 1.2}) for k in range(3)}
-        spec.update({f"d{k}": ("bar", 8, n, {"spacing_mm": 25.0, "duration": 1.2, "damping": 0.8})
-                     for k, n in enumerate(other)})
+        spec.update(
+            {
+                f"d{k}": ("bar", 8, n, {"spacing_mm": 25.0, "duration": 1.2, "damping": 0.8})
+                for k, n in enumerate(other)
+            }
+        )
         v = validate.check("damping-higher", rows(spec), ["f0", "f1", "f2", "d0", "d1", "d2"])
         assert v["passed"] is passed and "damping 0.6 -> 0.8 at the 1.2 s ramp" in v["what"], v
 

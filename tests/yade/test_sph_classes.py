@@ -438,11 +438,13 @@ def _blocks(materials, steps=12):
     out = []
     for ids in blocks:
         s = [O.bodies[b].state for b in sorted(ids.values())]
-        out.append({
-            "pos": np.array([tuple(x.pos) for x in s]),
-            "vel": np.array([tuple(x.vel) for x in s]),
-            "stress": np.array([[x.stress[i, j] for i in range(3) for j in range(3)] for x in s]),
-        })
+        out.append(
+            {
+                "pos": np.array([tuple(x.pos) for x in s]),
+                "vel": np.array([tuple(x.vel) for x in s]),
+                "stress": np.array([[x.stress[i, j] for i in range(3) for j in range(3)] for x in s]),
+            }
+        )
     return out, O.interactions.countReal()
 
 
