@@ -382,18 +382,35 @@ def strength_field(
     return (-np.log1p(-u)) ** (1.0 / m) / math.gamma(1 + 1 / m)
 
 
-def _smoothed_normal(x, z, ell):
+def _smoothed_normal(x, z, ell, *, block_entries=8_000_000):
     """Gaussian-kernel (standard deviation ell) average of the standard normal values z at
     the points x, divided by the square root of the sum of the squared weights: standard
-    normal again, with the correlation exp(-r^2 / (4 ell^2))."""
+    normal again, with the correlation exp(-r^2 / (4 ell^2)).
+
+    The sums run over consecutive blocks of points with at most about ``block_entries``
+    terms each (about 1 GB of temporaries), so that the memory stays near that of the
+    pair list (16 bytes a pair) at any size. Each point's terms are added in one fixed
+    order, its pairs as the first point, then as the second (each in the pair list's
+    order), then itself, whatever the blocks: the same field bit for bit."""
     from scipy.spatial import cKDTree
 
-    tree = cKDTree(x)
-    pairs = tree.query_pairs(3.0 * ell, output_type="ndarray")
-    i = np.concatenate([pairs[:, 0], pairs[:, 1], np.arange(len(x))])
-    j = np.concatenate([pairs[:, 1], pairs[:, 0], np.arange(len(x))])
-    r2 = np.sum((x[i] - x[j]) ** 2, axis=1)
-    wgt = np.exp(-0.5 * r2 / ell**2)
-    num = np.bincount(i, weights=wgt * z[j], minlength=len(x))
-    norm = np.sqrt(np.bincount(i, weights=wgt**2, minlength=len(x)))
-    return num / norm
+    n = len(x)
+    pairs = cKDTree(x).query_pairs(3.0 * ell, output_type="ndarray")
+    first, second = pairs[:, 0], pairs[:, 1]
+    ends = np.cumsum(np.bincount(first, minlength=n) + np.bincount(second, minlength=n) + 1)
+    num, norm2 = np.empty(n), np.empty(n)
+    a = 0
+    while a < n:
+        done = ends[a - 1] if a > 0 else 0
+        b = min(n, max(a + 1, int(np.searchsorted(ends, done + block_entries, side="right"))))
+        as_first = (first >= a) & (first < b)
+        as_second = (second >= a) & (second < b)
+        own = np.arange(a, b)
+        i = np.concatenate([first[as_first], second[as_second], own])
+        j = np.concatenate([second[as_first], first[as_second], own])
+        r2 = np.sum((x[i] - x[j]) ** 2, axis=1)
+        wgt = np.exp(-0.5 * r2 / ell**2)
+        num[a:b] = np.bincount(i - a, weights=wgt * z[j], minlength=b - a)
+        norm2[a:b] = np.bincount(i - a, weights=wgt**2, minlength=b - a)
+        a = b
+    return num / np.sqrt(norm2)

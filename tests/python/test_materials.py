@@ -230,3 +230,40 @@ def test_correlated_strength_field_keeps_its_marginal_and_decays_over_the_length
         mat.strength_field(x, 0.1, correlation_length=-1)
     with pytest.raises(ValueError, match="seed"):
         mat.strength_field(x, 0.1, seed=-2)
+
+
+def test_strength_field_summed_in_blocks_is_the_one_sum_bit_for_bit_in_a_fraction_of_the_memory():
+    import tracemalloc
+
+    from scipy.spatial import cKDTree
+
+    g = np.arange(40) * 0.002  # a 40 x 40 x 8 lattice at 2 mm, l_c = 4 mm: 12,800 points
+    x = np.array(np.meshgrid(g, g, g[:8], indexing="ij")).reshape(3, -1).T
+    z = np.random.default_rng(3).standard_normal(len(x))
+    ell = 0.002  # the kernel's standard deviation, l_c / 2; pairs within 3 ell
+
+    # every term in one go: each point's pairs as the first point, as the second, itself
+    pairs = cKDTree(x).query_pairs(3.0 * ell, output_type="ndarray")
+    n = len(x)
+    i = np.concatenate([pairs[:, 0], pairs[:, 1], np.arange(n)])
+    j = np.concatenate([pairs[:, 1], pairs[:, 0], np.arange(n)])
+    w = np.exp(-0.5 * np.sum((x[i] - x[j]) ** 2, axis=1) / ell**2)
+    whole = np.bincount(i, weights=w * z[j], minlength=n) / np.sqrt(
+        np.bincount(i, weights=w**2, minlength=n)
+    )
+    del i, j, w
+    terms = 2 * len(pairs) + n
+    assert terms > 1_000_000
+
+    peaks = {}
+    for block in (10 * terms, 100_000, 7_919):
+        tracemalloc.start()
+        got = mat._smoothed_normal(x, z, ell, block_entries=block)
+        peaks[block] = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert got.tobytes() == whole.tobytes(), block
+    # one block holds every term's temporaries (some 65 bytes a term); blocks of 100,000
+    # terms hold the pair list (16 bytes a pair) and one block's
+    assert peaks[10 * terms] > 40 * terms
+    assert peaks[100_000] < 0.35 * peaks[10 * terms]
+    assert peaks[100_000] < 16 * len(pairs) + 200 * 100_000 + 40 * n
