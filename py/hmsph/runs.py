@@ -49,7 +49,7 @@ import numpy as np
 
 from hmsph.framework import batch, callbacks, checks, outputs, threads
 from hmsph.framework import summary as run_summary
-from hmsph.framework.memory import peak_memory_mb
+from hmsph.framework.memory import peak_memory_mb, resident_mb
 from hmsph.framework.progress import Clock, eta_s, say
 
 __all__ = [
@@ -371,7 +371,7 @@ class Controller:
             f"iter {O.iter:7d}  t {t:.4f}/{s.t_end:.4g} s  shrinkage {self.shrinkage():+.5f}"
             f"{target}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
             f"full fractures {st.nFullyFractured:6d}{self.drying_text()}  "
-            f"wall {wall:7.1f} s  ETA {eta:6.1f} s"
+            f"memory {_gb(resident_mb())}  wall {wall:7.1f} s  ETA {eta:6.1f} s"
         )
 
     def record(self):
@@ -383,6 +383,7 @@ class Controller:
             int(st.nActiveCracks),
             int(st.nFullyFractured),
             float(st.maxDamage),
+            resident_mb(),
         ]
         if self.run.setup.opts["drying"]:
             e = self.run.shrink
@@ -468,6 +469,11 @@ class Run:
     summary: dict | None = None
     timings: dict = field(default_factory=dict)
     plugin: dict = field(default_factory=dict)
+
+
+def _gb(mb: float | None) -> str:
+    """A progress line's memory field: ``mb`` [MiB] in GiB, two decimals."""
+    return "    -    " if mb is None else f"{mb / 1024:5.2f} GiB"
 
 
 def _yade():
@@ -898,7 +904,15 @@ def _sph_details(r: Run, fields: dict) -> dict:
         "first_full_fracture_shrinkage": c.first_full,
         "dt_last_s": float(O.dt),
         "build_time_s": r.build_time_s,
-        "history_columns": ["t_s", "shrinkage", "cracked", "active", "fully_fractured", "max_damage"]
+        "history_columns": [
+            "t_s",
+            "shrinkage",
+            "cracked",
+            "active",
+            "fully_fractured",
+            "max_damage",
+            "resident_mb",
+        ]
         + (["mean_gwc_pct", "drying_time_h", "crack_depth_mm"] if r.setup.opts["drying"] else []),
         "history": c.history,
         "timings_s": r.timings,

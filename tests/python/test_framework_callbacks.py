@@ -2,6 +2,7 @@
 string calls what is registered under its name, and nothing once it is removed."""
 import time
 
+import numpy as np
 import pytest
 
 from hmsph.framework import callbacks, memory, progress
@@ -73,3 +74,19 @@ def test_peak_memory():
     kb = memory.peak_rss_kb()
     assert kb > 10_000  # a Python with numpy: > 10 MB
     assert memory.peak_memory_mb() == pytest.approx(kb / 1024, rel=0.01)
+
+
+def test_resident_memory_is_the_kernels_figure_and_follows_an_allocation():
+    def vm_rss_kb():
+        for line in open("/proc/self/status"):
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+
+    before = memory.resident_kb()
+    assert before == pytest.approx(vm_rss_kb(), abs=2048)  # the same count, within 2 MB
+    block = np.ones(200 * 2**20 // 8)  # 200 MiB, every page touched
+    grown = memory.resident_kb() - before
+    assert grown == pytest.approx(200 * 1024, rel=0.05)
+    assert memory.resident_mb() == pytest.approx(memory.resident_kb() / 1024, abs=1.0)
+    assert memory.peak_rss_kb() >= memory.resident_kb() - 1024
+    del block

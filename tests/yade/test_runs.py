@@ -133,6 +133,10 @@ def test_tiny_bar_end_to_end(tmp_path):
     assert f["refPos"].shape == (summ["particles"], 3)
     assert np.all(np.isfinite(f["maxDamage"]))
     assert summ["sph"]["cracked_particles_any_damage"] > 0
+    # the history's resident memory: a YADE process (> 100 MB), never above the peak
+    cols = summ["sph"]["history_columns"]
+    rss = np.array(summ["sph"]["history"])[:, cols.index("resident_mb")]
+    assert len(rss) > 50 and np.all(rss > 100) and np.all(rss <= summ["peak_memory_mb"] + 1)
 
 
 def test_tiny_bar_dried_from_the_top(tmp_path):
@@ -296,7 +300,10 @@ def test_script_end_to_end(tmp_path):
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     assert "done:" in p.stdout
-    assert "iter " in p.stdout  # the progress line
+    assert "iter " in p.stdout  # the progress line, with the resident memory in GiB
+    line = next(x for x in p.stdout.splitlines() if x.startswith("iter "))
+    gib = float(line.split("memory")[1].split("GiB")[0])
+    assert 0.1 < gib < 4.0
     summ = json.loads((out / "summary.json").read_text())
     check_schema(summ)
     assert summ["particles"] == 144

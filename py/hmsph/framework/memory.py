@@ -1,10 +1,28 @@
-"""Peak memory: of this process, and of a finished child process (from its rusage)."""
+"""Memory: resident now and at the peak, of this process, and the peak of a finished child
+process (from its rusage)."""
 
 from __future__ import annotations
 
 import resource
 
-__all__ = ["peak_rss_kb", "peak_memory_mb", "rusage_peak_mb"]
+__all__ = ["resident_kb", "resident_mb", "peak_rss_kb", "peak_memory_mb", "rusage_peak_mb"]
+
+
+def resident_kb() -> int | None:
+    """Resident memory of this process now [kB] (``/proc/self/statm``, Linux; ``None``
+    where there is no such file)."""
+    try:
+        with open("/proc/self/statm") as f:
+            pages = int(f.read().split()[1])
+    except (OSError, IndexError, ValueError):
+        return None
+    return pages * (resource.getpagesize() // 1024)
+
+
+def resident_mb() -> float | None:
+    """Resident memory of this process now [MB] (:func:`resident_kb` / 1024)."""
+    kb = resident_kb()
+    return None if kb is None else kb / 1024.0
 
 
 def peak_rss_kb() -> int:
