@@ -371,7 +371,7 @@ class Controller:
             f"iter {O.iter:7d}  t {t:.4f}/{s.t_end:.4g} s  shrinkage {self.shrinkage():+.5f}"
             f"{target}  cracked {st.nCracked:6d}  active {st.nActiveCracks:6d}  "
             f"full fractures {st.nFullyFractured:6d}{self.drying_text()}  "
-            f"memory {_gb(resident_mb())}  wall {wall:7.1f} s  ETA {eta:6.1f} s"
+            f"memory {_gib(resident_mb())}  wall {wall:7.1f} s  ETA {eta:6.1f} s"
         )
 
     def record(self):
@@ -471,7 +471,7 @@ class Run:
     plugin: dict = field(default_factory=dict)
 
 
-def _gb(mb: float | None) -> str:
+def _gib(mb: float | None) -> str:
     """A progress line's memory field: ``mb`` [MiB] in GiB, two decimals."""
     return "    -    " if mb is None else f"{mb / 1024:5.2f} GiB"
 
