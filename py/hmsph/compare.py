@@ -237,7 +237,7 @@ def check_child_arguments(opts: dict) -> None:
         argv = child_arguments(model, opts)
         try:
             if model == "SPH":
-                runs.prepare("bar", runs.parse_options("bar", argv))
+                runs.prepare("bar", runs.parse_options("bar", argv), draw_strength=False)
             else:
                 dem.parse_options(argv)
         except SystemExit as e:  # argparse printed its message

@@ -42,7 +42,7 @@ import math
 import os
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -146,6 +146,8 @@ class Setup:
         vtk_every: iterations between VTK frames (0: final state only).
         shrinkage_top, shrinkage_bottom: final volumetric shrinkage of the top and the
             bottom layer (equal for the bar).
+        strength: the real particles' strength factors (None: no scatter, or not drawn
+            yet, see :func:`with_strength`).
     """
 
     kind: str
@@ -208,11 +210,14 @@ def default_out(kind: str, opts: dict) -> str:
     return outputs.run_folder("werribee" if kind == "bar" else "disc", opts["thickness"], opts["spacing"])
 
 
-def prepare(kind: str, opts: dict | None = None) -> Setup:
+def prepare(kind: str, opts: dict | None = None, *, draw_strength: bool = True) -> Setup:
     """Check the options and build the sample and the material (numpy only, no YADE).
 
     ``opts``: keys of :data:`DEFAULTS` [kind] (SI units); missing keys take the defaults.
     Raises ValueError naming the option for any bad value, before anything is built.
+    ``draw_strength=False`` leaves the strength field out (``strength`` None), for a
+    check of the options that is followed by :func:`with_strength` (the field of the
+    0.8 mm bar takes some 90 s to draw).
     """
     from hmsph import materials, samples
 
@@ -264,14 +269,7 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
         materials._check_gwc(o["gwc"])
         sample = samples.disc(o["diameter"], o["thickness"], o["spacing"], lattice_angle=o["lattice_angle"])
     mat = mat0.with_density(mat0.density * o["density_scale"])
-    strength = None
-    if o["strength_scatter"] > 0:
-        strength = materials.strength_field(
-            sample.real_positions,
-            o["strength_scatter"],
-            correlation_length=o["correlation_length"],
-            seed=o["seed"],
-        )
+    strength = _strength_field(sample, o) if draw_strength else None
 
     h = materials.SMOOTHING_RATIO * sample.spacing  # FracturingSphMat.smoothingRatio's default
     dt = o["courant"] * h / mat.p_wave_speed
@@ -297,6 +295,28 @@ def prepare(kind: str, opts: dict | None = None) -> Setup:
         shrinkage_bottom=bottom,
         strength=strength,
     )
+
+
+def _strength_field(sample, o: dict):
+    """The particles' strength factors of the options o (None without scatter)."""
+    from hmsph import materials
+
+    if o["strength_scatter"] <= 0:
+        return None
+    return materials.strength_field(
+        sample.real_positions,
+        o["strength_scatter"],
+        correlation_length=o["correlation_length"],
+        seed=o["seed"],
+    )
+
+
+def with_strength(setup: Setup) -> Setup:
+    """``setup`` with its strength field, drawn if ``prepare(..., draw_strength=False)``
+    left it out; the same field :func:`prepare` draws."""
+    if setup.strength is not None:
+        return setup
+    return replace(setup, strength=_strength_field(setup.sample, setup.opts))
 
 
 # ---------------------------------------------------------------------- the run
@@ -1239,7 +1259,8 @@ def main(kind: str, argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
         opts = parse_options(kind, argv, defaults=table_defaults(kind))
-        setup = prepare(kind, opts)
+        # the options checked; the strength field is drawn once YADE has its threads
+        setup = prepare(kind, opts, draw_strength=False)
     except ValueError as e:
         msg = str(e)
         if any(msg.startswith(n) or f"{n}=" in msg for n in _LENGTHS) and " m" in msg:
@@ -1248,6 +1269,7 @@ def main(kind: str, argv=None):
         sys.exit(2)
     # more threads than YADE has: restart it with -jN (2 by default, when yade got no -j)
     threads.ensure(threads.requested(opts["threads"], default=min(2, os.cpu_count() or 1)))
+    setup = with_strength(setup)
     background = _interactive()
     print(setup.describe(), flush=True)
     r = build(setup, background=background)

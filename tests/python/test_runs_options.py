@@ -79,6 +79,44 @@ def test_bad_options(kind, opts, name):
         runs.prepare(kind, opts)
 
 
+def test_the_strength_field_is_drawn_once_after_the_thread_restart_and_is_prepares_field(monkeypatch):
+    """main() checks the options before YADE restarts itself for more threads, then draws
+    the strength field once, after the restart point: the field prepare() draws."""
+    from hmsph import materials
+
+    calls = []
+    real_field = materials.strength_field
+
+    def counting_field(*args, **kwargs):
+        calls.append(1)
+        return real_field(*args, **kwargs)
+
+    class Built(Exception):
+        pass
+
+    def fake_build(setup, background):
+        raise Built(setup)
+
+    seen_at_restart = []
+    monkeypatch.setattr(materials, "strength_field", counting_field)
+    monkeypatch.setattr(runs.threads, "ensure", lambda n: seen_at_restart.append(len(calls)) or True)
+    monkeypatch.setattr(runs, "build", fake_build)
+    argv = ["--length", "40", "--seed", "5", "--threads", "2"]
+    with pytest.raises(Built) as e:
+        runs.main("bar", argv)
+    assert seen_at_restart == [0]  # nothing drawn before the restart point
+    assert len(calls) == 1
+    drawn = e.value.args[0].strength
+    expected = runs.prepare("bar", runs.parse_options("bar", argv)).strength
+    assert drawn is not None and drawn.shape == (20 * 15 * 4,)
+    assert drawn.tobytes() == expected.tobytes()
+    # without scatter nothing is drawn, and the setup says so
+    s = runs.prepare("bar", {"strength_scatter": 0.0}, draw_strength=False)
+    assert runs.with_strength(s).strength is None
+    s = runs.prepare("bar", {"length": 0.04}, draw_strength=False)
+    assert s.strength is None and runs.with_strength(s).strength.std() > 0.05
+
+
 def test_command_line_mm_to_si():
     o = runs.parse_options("disc", ["--diameter", "32", "--thickness", "4", "--top-shrinkage", "-0.03"])
     assert o["diameter"] == pytest.approx(0.032)
