@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace yade {
@@ -232,18 +234,24 @@ inline const FracturingSphState* sphState(const State& s) {
 
 // ---------------------------------------------------------------- SphPairLog
 namespace {
-// Entries first, first + 1, ...: about the last million of them.
+// Entries first, first + 1, ...: about the last million of them, and every one from the
+// lowest pinned position on, however many (a reader that pinned its position loses none).
 template <class Entry>
 struct EventLog {
     std::mutex mutex;
-    std::vector<Entry> entries;
+    std::deque<Entry> entries;
     unsigned long first = 0;
+    std::multiset<unsigned long> pins;
     static constexpr size_t kCapacity = 1 << 20;
     void add(const Entry& e) {
         const std::lock_guard<std::mutex> lock(mutex);
-        if (entries.size() == kCapacity) {
-            first += entries.size();
-            entries.clear();
+        if (entries.size() >= kCapacity) {
+            const unsigned long end = first + entries.size();
+            const unsigned long keepFrom = pins.empty() ? end : std::min(*pins.begin(), end);
+            if (keepFrom > first) {
+                entries.erase(entries.begin(), entries.begin() + (keepFrom - first));
+                first = keepFrom;
+            }
         }
         entries.push_back(e);
     }
@@ -253,6 +261,17 @@ struct EventLog {
         if (from < first || from > now) return false;
         out.insert(out.end(), entries.begin() + (from - first), entries.end());
         return true;
+    }
+    unsigned long pin() {
+        const std::lock_guard<std::mutex> lock(mutex);
+        const unsigned long now = first + entries.size();
+        pins.insert(now);
+        return now;
+    }
+    void unpin(unsigned long position) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        const auto at = pins.find(position);
+        if (at != pins.end()) pins.erase(at);
     }
 };
 // Never destroyed: SphGeoms and SphPhys may outlive every other static object at exit.
@@ -285,6 +304,14 @@ void SphPairLog::madeByIg2(int id1, int id2) {
 
 bool SphPairLog::madeByIg2Since(unsigned long since, std::vector<std::pair<int, int>>& out, unsigned long& now) {
     return madeLog().since(since, out, now);
+}
+
+unsigned long SphPairLog::pinDestructions() {
+    return destructionLog().pin();
+}
+
+void SphPairLog::unpinDestructions(unsigned long position) {
+    destructionLog().unpin(position);
 }
 
 unsigned long SphPairLog::destructions() {

@@ -401,8 +401,14 @@ struct SphPairLog {
     static void destroyed(const void* object); // from the destructors
     // Appends the addresses destroyed from the since-th destruction of the process on to
     // `out` and sets `now` to the number of destructions so far. False (and `out` as it
-    // was) if the log no longer holds them all: it keeps about the last million.
+    // was) if the log no longer holds them all: it keeps about the last million, and all
+    // from the lowest pinned position on.
     static bool destroyedSince(unsigned long since, std::vector<const void*>& out, unsigned long& now);
+    // The number of destructions so far, pinned: the log keeps every destruction from
+    // there on, however many, until unpinDestructions(that number). For a reader that
+    // must not lose them (SphStressEngine's held values, read only when written).
+    static unsigned long pinDestructions();
+    static void unpinDestructions(unsigned long position);
     // The pairs Ig2 gave an SphGeom, by their body ids, as a log of the same kind:
     // SphStressEngine adds them to its kept list instead of collecting it again.
     static void madeByIg2(int id1, int id2);

@@ -462,8 +462,11 @@ void SphStressEngine::writePairValues() {
     valuesHeld_ = geometryHeld_ = false;
     std::vector<const void*> destroyed;
     unsigned long now = 0;
-    if (!SphPairLog::destroyedSince(heldDestructions_, destroyed, now)) {
-        // the log no longer says which were destroyed: none is written
+    const bool logged = SphPairLog::destroyedSince(heldDestructions_, destroyed, now);
+    SphPairLog::unpinDestructions(heldDestructions_);
+    if (!logged) {
+        // the log no longer says which were destroyed (it cannot, as the position was
+        // pinned): none is written
         std::cerr << "SphStressEngine: too many SphGeoms and SphPhys were destroyed since iteration " << heldIter_
                   << " to tell which of its pairs are left; their geometry, force and hourglass stretch of that "
                      "iteration are not written to them\n";
@@ -699,10 +702,12 @@ void SphStressEngine::action() {
     nSevered += counts.severed;
     nSolverFailures += counts.failures;
     maxDamage = counts.maxDamage;
+    // the values of an earlier step still held are superseded by this step's
+    if (valuesHeld_) SphPairLog::unpinDestructions(heldDestructions_);
     if (deferPairValues) {
         valuesHeld_ = geometryHeld_ = true;
         heldIter_ = scene->iter;
-        heldDestructions_ = SphPairLog::destructions();
+        heldDestructions_ = SphPairLog::pinDestructions(); // kept until written, however many
         SphPairValues::hold(this, [this] { writePairValues(); });
     } else {
         valuesHeld_ = false; // written in pairForces

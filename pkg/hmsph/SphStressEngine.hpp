@@ -160,7 +160,8 @@ private:
     // hourglass stretch, newer than its SphPhys's since the list was collected or the
     // values written (valuesHeld_), and the geometry and force of iteration heldIter_,
     // from the arrays of that step (geometryHeld_, until the next step starts). Written
-    // to the pairs' objects that were not destroyed since heldDestructions_ (SphPairLog).
+    // to the pairs' objects that were not destroyed since heldDestructions_ (SphPairLog),
+    // a position pinned in the log while the values are held.
     bool valuesHeld_ = false, geometryHeld_ = false;
     long heldIter_ = -1;
     unsigned long heldDestructions_ = 0;

@@ -558,6 +558,30 @@ def test_pair_values_read_while_a_run_goes_on_wait_for_its_step():
         assert np.linalg.norm(np.array(i.geom.rij)) == pytest.approx(i.geom.distance, rel=1e-12)
 
 
+def test_pair_values_held_are_written_after_more_destructions_than_the_log_keeps():
+    # The engine writes its held values to the SphGeoms and SphPhys not destroyed since its
+    # step, as the destruction log tells. The log keeps about the last million
+    # destructions; here 1.2 million SphGeoms are made and dropped from Python between the
+    # step and the read (as a step that cuts that many pairs would destroy them): the
+    # values read are still those written at every step.
+    def run(defer):
+        O.reset()
+        shrinking_bar(threads=2)
+        stress_engine().deferPairValues = defer
+        O.run(300, True)
+
+    run(False)
+    ref_geom, ref_values = _pair_geometries(), _pair_values()
+    run(True)
+    for _ in range(1_200_000):
+        w.SphGeom()  # made and destroyed: an entry in the log
+    geom, values = _pair_geometries(), _pair_values()
+    loaded = sum(1 for f, e in values.values() if np.linalg.norm(f) > 0)
+    assert len(values) > 1000 and loaded > 0.9 * len(values)
+    assert geom == ref_geom
+    assert values == ref_values
+
+
 @pytest.mark.parametrize("suffix", [".xml", ".xml.bz2", ".bin"])
 def test_every_class_survives_save_and_load(tmp_path, suffix):
     mat = hs.material(tensileStrength=900.0, kernel="WendlandC2", label="clay")
