@@ -14,7 +14,8 @@ The trends (the name, what is asserted, and its tolerance):
 
 - ``bar-thickness``: thinner bars crack more densely: the transverse-crack count does not
   grow with the thickness (8 -> 12 -> 16 mm), falls from 8 to 16 mm, and the mean
-  crack spacing grows from 8 to 16 mm;
+  crack spacing grows from 8 to 16 mm; ``bar-thickness-ramp1.2`` the same at the bar's
+  default ramp, 1.2 s (the others at 0.3 s);
 - ``disc-thickness``: thinner discs crack more densely: the crack length per area and the
   crack intensity factor fall from 4 to 8 to 16 mm, and the top cracks at every thickness;
   ``disc-thickness-dx1`` the same at dx = 1 mm, and each disc's top a polygonal network: at
@@ -128,6 +129,8 @@ def cases(quick: bool) -> dict:
     # 16 mm bar's ramp trend at dx = 1.4 mm is the thickness's or the spacing's
     for ramp in (0.6, 1.2):
         bar_on_fields(c, f"bar-h16-ramp{ramp:g}", {"thickness": 16, "duration": ramp})
+    # the thickness trend at the bar's default ramp, 1.2 s (with bar-h8-ramp1.2, bar-h16-ramp1.2)
+    c["bar-h12-ramp1.2"] = ("bar", {"thickness": 12, "duration": 1.2})
     # the 16 mm bar at dx = 2 and 1.4 mm on the strength fields 2 and 3 (the spacing trend
     # compares means over three fields, as the rate trends do)
     c["bar-h16-seed2"] = ("bar", {"thickness": 16, "seed": 2})
@@ -188,6 +191,7 @@ def trends(quick: bool) -> dict:
         return {"bar-thickness": ["bar-h9", "bar-h12", "bar-h15"]}
     return {
         "bar-thickness": ["bar-h8", "bar-h12", "bar-h16"],
+        "bar-thickness-ramp1.2": ["bar-h8-ramp1.2", "bar-h12-ramp1.2", "bar-h16-ramp1.2"],
         "disc-thickness": DISCS,
         "disc-thickness-dx1": ["disc-h4-dx1", "disc-h8-dx1", "disc-h16-dx1"],
         "disc-rate": DISCS + [f"{c}-ramp0.2" for c in DISCS],
@@ -336,7 +340,7 @@ def _counts(n: list) -> str:
 def check(name: str, rows: dict, needed: list) -> dict:
     """The verdict of one trend: {"trend", "passed", "what"} from the rows of its cases
     (``needed``, as :func:`trends` lists them)."""
-    if name == "bar-thickness":
+    if name in ("bar-thickness", "bar-thickness-ramp1.2"):
         r = sorted((rows[c] for c in needed), key=lambda x: x["thickness_mm"])
         n = [x["transverse_cracks"] for x in r]
         s = [x["transverse_spacing_mm"] for x in r]
