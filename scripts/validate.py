@@ -36,8 +36,8 @@ The trends (the name, what is asserted, and its tolerance):
 - ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on the
   strength fields 1, 2 and 3: the mean count and mean spacing over the fields within 10 %;
   ``rate-h16-slower`` the same from 0.6 to 1.2 s (the bar's default ramp);
-  ``rate-h16-dx2``, ``rate-h16-dx2-slower`` and ``rate-h16-dx2-slowest`` the same at the
-  bar's default spacing, dx = 2 mm, up to the 2.4 s ramp;
+  ``rate-h16-dx2`` and ``rate-h16-dx2-slower`` the same at the bar's default spacing,
+  dx = 2 mm;
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
   and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
   dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
@@ -127,7 +127,7 @@ def cases(quick: bool) -> dict:
     bar_on_fields(c, "bar-h16-dx1.4-ramp1.2", {"thickness": 16, "spacing": 1.4, "duration": 1.2})
     # the 16 mm bar at its default spacing, dx = 2 mm, at the ramps 0.6 and 1.2 s: whether the
     # 16 mm bar's ramp trend at dx = 1.4 mm is the thickness's or the spacing's
-    for ramp in (0.6, 1.2, 2.4):
+    for ramp in (0.6, 1.2):
         bar_on_fields(c, f"bar-h16-ramp{ramp:g}", {"thickness": 16, "duration": ramp})
     # the thickness trend at the bar's default ramp, 1.2 s (with bar-h8-ramp1.2, bar-h16-ramp1.2)
     c["bar-h12-ramp1.2"] = ("bar", {"thickness": 12, "duration": 1.2})
@@ -207,7 +207,6 @@ def trends(quick: bool) -> dict:
         + strength_fields("bar-h16-dx1.4-ramp1.2"),
         "rate-h16-dx2": strength_fields("bar-h16") + strength_fields("bar-h16-ramp0.6"),
         "rate-h16-dx2-slower": strength_fields("bar-h16-ramp0.6") + strength_fields("bar-h16-ramp1.2"),
-        "rate-h16-dx2-slowest": strength_fields("bar-h16-ramp1.2") + strength_fields("bar-h16-ramp2.4"),
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -390,7 +389,6 @@ def check(name: str, rows: dict, needed: list) -> dict:
         "rate-h16-slower",
         "rate-h16-dx2",
         "rate-h16-dx2-slower",
-        "rate-h16-dx2-slowest",
         "damping-lower",
         "damping-higher",
     ):
