@@ -79,6 +79,10 @@ __all__ = [
 ]
 
 KINDS = ("bar", "disc")
+# The loading-rate study (doc/validation.md): the bar thickness [m] whose crack count and
+# spacing are converged at the default ramp, and the slowest ramp [s] the 16 mm bar ran at.
+RATE_CONVERGED_THICKNESS = 0.008
+RATE_STUDIED_RAMP = 1.2
 SHRINKAGE_FORMS = ("eigenstrain", "stress")  # SphShrinkageEngine.form
 
 _COMMON = {
@@ -201,6 +205,21 @@ class Setup:
             f"{m.density:.5g} kg/m^3 (x{o['density_scale']:g} mass scaling); {load} "
             f"over {o['duration']:g} s (+{o['hold']:g} s hold), damping {o['damping']:g}, "
             f"dt ~{self.dt_estimate:.3e} s, ~{self.steps_estimate} steps"
+        )
+
+    def rate_note(self) -> str | None:
+        """A note for a shrinking bar thicker than the one whose crack pattern the
+        loading-rate study found converged at the default ramp (doc/validation.md,
+        "Loading rate"), else None."""
+        o = self.opts
+        if self.kind != "bar" or o["drying"] or o["thickness"] <= RATE_CONVERGED_THICKNESS * (1 + 1e-9):
+            return None
+        return (
+            f"note: a bar thicker than {RATE_CONVERGED_THICKNESS * 1e3:g} mm may form fewer cracks at a "
+            f"slower ramp: the {RATE_CONVERGED_THICKNESS * 1e3:g} mm bar's crack count is converged in "
+            f"the loading rate from the {DEFAULTS['bar']['duration']:g} s ramp on, the 16 mm bar's fell "
+            f"at each doubling of the ramp up to {RATE_STUDIED_RAMP:g} s (doc/validation.md, Loading "
+            f"rate); this run's ramp is {o['duration']:g} s (--duration)"
         )
 
 
@@ -1272,6 +1291,8 @@ def main(kind: str, argv=None):
     setup = with_strength(setup)
     background = _interactive()
     print(setup.describe(), flush=True)
+    if setup.rate_note():
+        print(setup.rate_note(), flush=True)
     r = build(setup, background=background)
     print(
         f"built in {r.build_time_s:.1f} s, {r.threads} thread(s); VTK every {setup.vtk_every} "

@@ -117,6 +117,21 @@ def test_the_strength_field_is_drawn_once_after_the_thread_restart_and_is_prepar
     assert s.strength is None and runs.with_strength(s).strength.std() > 0.05
 
 
+def test_a_bar_thicker_than_the_rate_converged_one_gets_a_note_naming_its_ramp():
+    def note(kind, **opts):
+        opts = dict(opts, length=0.04) if kind == "bar" else opts
+        return runs.prepare(kind, opts, draw_strength=False).rate_note()
+
+    assert note("bar") is None  # the 8 mm bar, converged at the default ramp
+    assert note("bar", thickness=0.008 * (1 + 1e-12)) is None  # 8 mm, rounded
+    assert note("bar", thickness=0.0081) is not None
+    assert note("disc") is None
+    assert note("bar", thickness=0.016, drying=True, evaporation_flux=1e-4) is None  # no ramp
+    text = note("bar", thickness=0.012, duration=2.0)
+    assert text.startswith("note: a bar thicker than 8 mm") and "ramp is 2 s (--duration)" in text
+    assert "ramp is 1.2 s" in note("bar", thickness=0.016)
+
+
 def test_command_line_mm_to_si():
     o = runs.parse_options("disc", ["--diameter", "32", "--thickness", "4", "--top-shrinkage", "-0.03"])
     assert o["diameter"] == pytest.approx(0.032)
