@@ -1291,8 +1291,9 @@ def main(kind: str, argv=None):
     setup = with_strength(setup)
     background = _interactive()
     print(setup.describe(), flush=True)
-    if setup.rate_note():
-        print(setup.rate_note(), flush=True)
+    note = setup.rate_note()
+    if note:
+        print(note, flush=True)
     r = build(setup, background=background)
     print(
         f"built in {r.build_time_s:.1f} s, {r.threads} thread(s); VTK every {setup.vtk_every} "
