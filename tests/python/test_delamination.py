@@ -134,3 +134,60 @@ def test_the_script_s_statements_pass_on_the_measured_pattern_and_fail_when_the_
         "bonded: the top does not crack",
         "strong-bottom: the top's centre peaks higher than bonded, below the strength",
     ]
+
+
+def bar(length=0.25, layers=4, dx=0.002):
+    """A bar's lattice (x along the bar, 3 particles across), `layers` high."""
+    x = dx * (0.5 + np.arange(int(round(length / dx))))
+    g = np.array([[xi, y, 0.001 + k * dx] for k in range(layers) for y in (0.0, dx, 2 * dx) for xi in x])
+    return g
+
+
+def test_contraction_is_the_top_layers_shortening_over_its_free_shrinkage():
+    ref = bar()
+    shrinkage = np.full(len(ref), -0.05)
+    eps = -0.05 / 3
+    pos = ref.copy()
+    # the top shortens by 0.3 of its free shrinkage about a point off its middle (a
+    # rigid shift on top), the layers below by less: only the top counts
+    top = ref[:, 2] == ref[:, 2].max()
+    pos[top, 0] += 0.3 * eps * (ref[top, 0] - 0.07) + 1e-4
+    pos[~top, 0] += 0.1 * eps * (ref[~top, 0] - 0.125)
+    pos[:, 2] += 1e-5  # vertical motion does not count
+    assert dl.contraction(ref, pos, shrinkage) == pytest.approx(0.3, rel=1e-12)
+    # each layer below: 0.1; the layer counted from the bottom or from the top
+    for layer in (0, 1, 2, -2, -4):
+        assert dl.contraction(ref, pos, shrinkage, layer=layer) == pytest.approx(0.1, rel=1e-12)
+    assert dl.contraction(ref, pos, shrinkage, layer=3) == pytest.approx(0.3, rel=1e-12)
+
+
+def test_contraction_of_a_bar_in_pieces_that_keep_their_ends_is_one_over_their_number_squared():
+    # four pieces of equal length, each shrinking freely about its own middle: the bar
+    # keeps its length, and the least-squares slope of the sawtooth is eps / 4^2
+    ref = bar(length=0.2, dx=0.0005)
+    shrinkage = np.full(len(ref), -0.06)
+    eps = -0.02
+    piece = np.floor(ref[:, 0] / 0.05)
+    pos = ref.copy()
+    pos[:, 0] += eps * (ref[:, 0] - 0.05 * (piece + 0.5))
+    # within the discretisation of 100 particles per piece
+    assert dl.contraction(ref, pos, shrinkage) == pytest.approx(1 / 16, rel=1e-3)
+    # a free bar: 1
+    free = ref.copy()
+    free[:, 0] += eps * (ref[:, 0] - 0.1)
+    assert dl.contraction(ref, free, shrinkage) == pytest.approx(1.0, rel=1e-12)
+
+
+def test_contraction_names_what_is_wrong():
+    ref = bar(layers=2)
+    shrinkage = np.full(len(ref), -0.05)
+    with pytest.raises(ValueError, match="mean shrinkage must be negative"):
+        dl.contraction(ref, ref, np.zeros(len(ref)))
+    with pytest.raises(ValueError, match="ref and pos"):
+        dl.contraction(ref, ref[:-1], shrinkage)
+    with pytest.raises(ValueError, match="axis"):
+        dl.contraction(ref, ref, shrinkage, axis=3)
+    with pytest.raises(ValueError, match="no extent"):
+        dl.contraction(ref, ref, shrinkage, axis=2)
+    with pytest.raises(ValueError, match="layer must be an index among the bar's 2 layers"):
+        dl.contraction(ref, ref, shrinkage, layer=2)

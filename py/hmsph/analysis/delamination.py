@@ -1,18 +1,20 @@
-"""How a disc on a fixed base gives way: per layer and radius, from one output frame.
+"""How a sample on a fixed base gives way: per layer and radius, from one output frame.
 
-A disc whose base is fixed can fail in two ways: cracks that open at its top, or a
-parting along the base (delamination), which frees the soil above from the restraint
+A disc or bar whose base is fixed can fail in two ways: cracks that open at its top, or
+a parting along the base (delamination), which frees the soil above from the restraint
 that loads its top. :func:`frame_measures` reads the measures that tell the two apart
-from one frame's particle fields (reference positions, stress, damage, fractures) and
-:func:`history` lines them up over a run. Pure numpy: the arrays come from the VTK
-output (scripts/disc_delamination.py reads them) or from a test.
+from one frame's particle fields of a disc (reference positions, stress, damage,
+fractures) and :func:`history` lines them up over a run; :func:`contraction` says how
+far a bar has shrunk as a whole over its base, which it can only do by sliding on it.
+Pure numpy: the arrays come from the VTK output (scripts/disc_delamination.py reads
+them), a run's fields.npz (scripts/validate.py) or a test.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["layers", "frame_measures", "history"]
+__all__ = ["layers", "frame_measures", "history", "contraction"]
 
 
 def layers(z: np.ndarray, tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
@@ -126,3 +128,46 @@ def history(frames: list[dict]) -> dict:
         "final_top_cracked": float(frames[-1]["top_cracked"]),
         "final_layer_fully_fractured": frames[-1]["layer_fully_fractured"],
     }
+
+
+def contraction(
+    ref: np.ndarray, pos: np.ndarray, shrinkage: np.ndarray, axis: int = 0, layer: int = -1
+) -> float:
+    """How far a layer of a bar on a fixed base, by default its top, has shrunk as a whole
+    along its axis, as a fraction of its free shrinkage.
+
+    ``ref``, ``pos``: (n, 3) reference and current positions of the bar's real particles
+    [m]; ``shrinkage``: (n,) their volumetric shrinkage (negative); ``axis``: the bar's
+    axis (0: x); ``layer``: the layer's index among the reference heights
+    (:func:`layers`), from the bottom (0), or negative from the top (-1, the default).
+    Returns the slope of the layer's displacement along ``axis`` against its reference
+    position there (a least-squares line), over its free linear shrinkage, the mean of
+    ``shrinkage`` / 3.
+
+    0 when the layer keeps its length: its shrinkage is taken up by cracks that open and by
+    elastic stretch, as on a base that holds. 1 when it shortens as a free bar would, which
+    on a fixed base it can only do by sliding over it. A bar broken into n equal pieces,
+    each shrinking freely about its own middle with its ends kept, gives 1 / n^2.
+    """
+    ref = np.asarray(ref, float)
+    pos = np.asarray(pos, float)
+    shrinkage = np.asarray(shrinkage, float)
+    if ref.ndim != 2 or ref.shape[1] != 3 or pos.shape != ref.shape or shrinkage.shape != ref.shape[:1]:
+        raise ValueError(
+            f"ref and pos must be (n, 3) and shrinkage (n,), got {ref.shape}, {pos.shape}, {shrinkage.shape}"
+        )
+    if axis not in (0, 1, 2):
+        raise ValueError(f"axis must be 0, 1 or 2, got {axis!r}")
+    heights, index = layers(ref[:, 2])
+    if not -len(heights) <= layer < len(heights):
+        raise ValueError(f"layer must be an index among the bar's {len(heights)} layers, got {layer!r}")
+    chosen = index == (layer % len(heights))
+    x = ref[chosen, axis] - ref[chosen, axis].mean()
+    free = shrinkage[chosen].mean() / 3.0
+    if not free < 0:
+        raise ValueError(f"the layer's mean shrinkage must be negative, got {3 * free!r}")
+    if not np.any(x != 0):
+        raise ValueError(f"the layer has no extent along axis {axis}")
+    u = pos[chosen, axis] - ref[chosen, axis]
+    slope = np.dot(x, u - u.mean()) / np.dot(x, x)
+    return float(slope / free)
