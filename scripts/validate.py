@@ -36,8 +36,13 @@ The trends (the name, what is asserted, and its tolerance):
 - ``rate-h16``: the 16 mm bar at dx = 1.4 mm, its ramp doubled (0.3 -> 0.6 s), on the
   strength fields 1, 2 and 3: the mean count and mean spacing over the fields within 10 %;
   ``rate-h16-slower`` the same from 0.6 to 1.2 s (the bar's default ramp);
-  ``rate-h16-dx2`` and ``rate-h16-dx2-slower`` the same at the bar's default spacing,
-  dx = 2 mm;
+  ``rate-h16-dx2``, ``rate-h16-dx2-slower`` and ``rate-h16-dx2-slowest`` the same at the
+  bar's default spacing, dx = 2 mm, up to the 2.4 s ramp;
+- ``sliding-h16-dx2``: why the 16 mm bar at dx = 2 mm loses cracks as its ramp slows: on
+  each of the strength fields 1, 2 and 3 its top shortens more as a whole (slides more
+  over its broken base; hmsph.analysis.delamination.contraction) at each doubling of the
+  ramp, 0.3 -> 0.6 -> 1.2 -> 2.4 s, while its mean crack count does not grow, and its top shortens
+  at least twice as much as its bottom layer (the slip is above the bottom layer);
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
   and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
   dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
@@ -54,7 +59,8 @@ ran on, so that the study can be completed case by case.
 
 Outputs in --out (default out/validate, or out/validate-quick): one folder per case,
 ``results.json`` (the rows, the trends with their verdicts, the commit),
-``validation.md`` (the tables) and ``thickness.png``.
+``validation.md`` (the tables), ``thickness.png`` and, once the cases of
+``sliding-h16-dx2`` have run, ``sliding.png``.
 """
 from __future__ import annotations
 
@@ -80,7 +86,7 @@ study = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(study)
 
 RATE_TOLERANCE = 0.10
-PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-25-h16-dx2-ramps.json"
+PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-25-h16-ramp2.4.json"
 LATTICE_TOLERANCE = 0.15
 SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, 1.4 and 1 mm, and 1 and 0.8 mm
 ANGLE_TOLERANCE_DEG = 5.0
@@ -127,7 +133,7 @@ def cases(quick: bool) -> dict:
     bar_on_fields(c, "bar-h16-dx1.4-ramp1.2", {"thickness": 16, "spacing": 1.4, "duration": 1.2})
     # the 16 mm bar at its default spacing, dx = 2 mm, at the ramps 0.6 and 1.2 s: whether the
     # 16 mm bar's ramp trend at dx = 1.4 mm is the thickness's or the spacing's
-    for ramp in (0.6, 1.2):
+    for ramp in (0.6, 1.2, 2.4):
         bar_on_fields(c, f"bar-h16-ramp{ramp:g}", {"thickness": 16, "duration": ramp})
     # the thickness trend at the bar's default ramp, 1.2 s (with bar-h8-ramp1.2, bar-h16-ramp1.2)
     c["bar-h12-ramp1.2"] = ("bar", {"thickness": 12, "duration": 1.2})
@@ -207,6 +213,11 @@ def trends(quick: bool) -> dict:
         + strength_fields("bar-h16-dx1.4-ramp1.2"),
         "rate-h16-dx2": strength_fields("bar-h16") + strength_fields("bar-h16-ramp0.6"),
         "rate-h16-dx2-slower": strength_fields("bar-h16-ramp0.6") + strength_fields("bar-h16-ramp1.2"),
+        "rate-h16-dx2-slowest": strength_fields("bar-h16-ramp1.2") + strength_fields("bar-h16-ramp2.4"),
+        "sliding-h16-dx2": strength_fields("bar-h16")
+        + strength_fields("bar-h16-ramp0.6")
+        + strength_fields("bar-h16-ramp1.2")
+        + strength_fields("bar-h16-ramp2.4"),
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -215,8 +226,10 @@ def trends(quick: bool) -> dict:
 def base_zone(fields: dict, spacing: float, footprint_area: float, g_i: float) -> dict:
     """The broken zone at the base, from a run's fields.npz: the layers of real particles
     above the base, from the bottom up, of which at least half fractured fully; its
-    thickness [mm] and the energy its particles dissipated over G_I x the footprint
-    (about 1 for one interface crack that dissipates G_I, whatever the spacing)."""
+    thickness [mm], the energy its particles dissipated over G_I x the footprint
+    (about 1 for one interface crack that dissipates G_I, whatever the spacing), and the
+    bottom layer's full fractures per particle (a particle may fracture fully again after
+    its reset)."""
     import numpy as np
 
     z = np.asarray(fields["refPos"])[:, 2]
@@ -226,7 +239,12 @@ def base_zone(fields: dict, spacing: float, footprint_area: float, g_i: float) -
     while np.any(layer == n) and broken[layer == n].mean() >= 0.5:
         n += 1
     zone = layer < n
-    out = {"base_zone_mm": 1e3 * n * spacing, "base_zone_energy_over_GI": None}
+    out = {
+        "base_zone_mm": 1e3 * n * spacing,
+        "base_zone_energy_over_GI": None,
+        # how often the bottom layer broke: its full fractures per particle
+        "bottom_fractures_per_particle": float(np.mean(np.asarray(fields["fullFractures"])[layer == 0])),
+    }
     if "dissipated" in fields and footprint_area > 0:
         out["base_zone_energy_over_GI"] = float(
             np.sum(np.asarray(fields["dissipated"])[zone]) / (g_i * footprint_area)
@@ -265,16 +283,35 @@ def row_with_fields(case, kind, opts, folder: Path) -> dict:
     summ = runs.reanalyse(folder, write=False) if (folder / "fields.npz").is_file() else None
     summ = summ or run_summary.load(folder / "summary.json")
     r = row(case, kind, opts, summ)
-    r.update({"base_zone_mm": None, "base_zone_energy_over_GI": None})
+    r.update({"base_zone_mm": None, "base_zone_energy_over_GI": None, "bottom_fractures_per_particle": None})
+    r.update({"contraction": None, "contraction_bottom": None})
     if (folder / "fields.npz").is_file() and kind == "bar":
         d = summ["sample"]["dims_m"]
         g = summ["parameters"]["material"]["G_I"]
-        r.update(
-            base_zone(
-                dict(np.load(folder / "fields.npz")), summ["sample"]["spacing_m"], d["length"] * d["width"], g
-            )
-        )
+        fields = dict(np.load(folder / "fields.npz"))
+        r.update(base_zone(fields, summ["sample"]["spacing_m"], d["length"] * d["width"], g))
+        r["contraction"] = bar_contraction(fields)
+        r["contraction_bottom"] = bar_contraction(fields, layer=0)
     return r
+
+
+def bar_contraction(fields: dict, layer: int = -1):
+    """How far a layer of a bar's real particles (by default the top, 0 the bottom)
+    shortened as a whole over its free shrinkage, from its fields.npz
+    (:func:`hmsph.analysis.delamination.contraction`): 0 on a base that holds, 1 for a bar
+    that slid freely. None when the measure raises ValueError for these fields: a layer
+    with no shrinkage imposed (a drying run read before it shrank), or fields that are
+    not a bar's."""
+    import numpy as np
+
+    from hmsph.analysis import delamination
+
+    real = ~np.asarray(fields["isBoundary"], bool)
+    ref, pos, shrinkage = (np.asarray(fields[k])[real] for k in ("refPos", "pos", "shrinkage"))
+    try:
+        return delamination.contraction(ref, pos, shrinkage, layer=layer)
+    except ValueError:
+        return None
 
 
 def energy_per_crack_area(summ) -> dict:
@@ -389,6 +426,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
         "rate-h16-slower",
         "rate-h16-dx2",
         "rate-h16-dx2-slower",
+        "rate-h16-dx2-slowest",
         "damping-lower",
         "damping-higher",
     ):
@@ -417,6 +455,28 @@ def check(name: str, rows: dict, needed: list) -> dict:
             f"mean spacing {_fmt(mean_s[:1])} -> {_fmt(mean_s[1:])} mm ({_pct(ds)}); "
             f"tolerance {SPACING_TOLERANCE:.0%}"
         )
+    elif name == "sliding-h16-dx2":
+        ramps = by_ramp(rows, needed)
+        slid = [[r["contraction"] for r in fields] for fields in zip(*ramps)]  # per field, over the ramps
+        counts = [[r["transverse_cracks"] for r in ramp] for ramp in ramps]
+        mean_n = [sum(n) / len(n) for n in counts]
+        # the slip is above the bottom layer: the top shortens at least twice as much
+        above = [r.get("contraction_bottom") for ramp in ramps for r in ramp]
+        tops = [r["contraction"] for ramp in ramps for r in ramp]
+        ok = (
+            all(None not in c and all(a < b for a, b in zip(c, c[1:])) for c in slid)
+            and all(a >= b for a, b in zip(mean_n, mean_n[1:]))
+            and None not in above + tops
+            and all(t >= 2 * b for t, b in zip(tops, above))
+        )
+        durations = ", ".join(format(ramp[0]["duration_s"], "g") for ramp in ramps)
+        what = (
+            f"ramps {durations} s: the top's contraction over its free shrinkage on each of "
+            f"{len(slid)} strength fields "
+            + "; ".join(_fmt(c, 2) for c in slid)
+            + f" (growing with the ramp on each); the bottom layer's {_fmt(above, 2)} (each at most half the "
+            f"top's); mean count {_fmt(mean_n, 2)} (not growing)"
+        )
     elif name == "lattice":
         a, b = (rows[c] for c in needed)
         dn, okn = _within(b["transverse_cracks"], a["transverse_cracks"], LATTICE_TOLERANCE)
@@ -438,6 +498,59 @@ def check(name: str, rows: dict, needed: list) -> dict:
     else:
         raise ValueError(f"unknown trend {name!r}")
     return {"trend": name, "passed": bool(ok), "what": what}
+
+
+def by_ramp(rows: dict, needed: list) -> list:
+    """The rows of ``needed`` grouped by ramp, in their order: consecutive cases of one ramp
+    form a group (the same strength fields in each group, in the same order)."""
+    ramps = []
+    for c in needed:
+        if ramps and rows[c]["duration_s"] == ramps[-1][0]["duration_s"]:
+            ramps[-1].append(rows[c])
+        else:
+            ramps.append([rows[c]])
+    return ramps
+
+
+def plot_sliding(rows: dict, needed: list, path: Path) -> bool:
+    """The sliding trend's figure: per strength field, the top's and the bottom layer's
+    contraction over their free shrinkage and the transverse-crack count against the ramp.
+    False (and no file) when a case of the trend or its measure is missing."""
+    if not all(c in rows and rows[c].get("contraction") is not None for c in needed):
+        return False
+    from matplotlib.figure import Figure
+
+    ramps = by_ramp(rows, needed)
+    fig = Figure(figsize=(10, 4), layout="constrained")
+    a, b = fig.subplots(1, 2)
+    for k, rs in enumerate(zip(*ramps)):
+        field, colour = k + 1, f"C{k}"
+        x = [r["duration_s"] for r in rs]
+        a.plot(x, [r["contraction"] for r in rs], "o-", color=colour, label=f"field {field}: top layer")
+        a.plot(
+            x,
+            [r["contraction_bottom"] for r in rs],
+            "s--",
+            color=colour,
+            label=f"field {field}: bottom layer",
+        )
+        # the fields' counts are often equal: each drawn a little apart to show all three
+        shift = 0.06 * (field - 2)
+        b.plot(x, [r["transverse_cracks"] + shift for r in rs], "o-", color=colour, label=f"field {field}")
+    durations = [ramp[0]["duration_s"] for ramp in ramps]
+    for ax, ylabel in ((a, "contraction / free linear shrinkage"), (b, "transverse cracks")):
+        ax.set_xscale("log", base=2)
+        ax.set_xticks(durations, [f"{x:g}" for x in durations])
+        ax.minorticks_off()
+        ax.set_xlabel("ramp [s]")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+    b.set_ylim(bottom=0)
+    a.set_title("how far the bar shortened as a whole")
+    b.set_title("cracks across the bar (fields 1, 3 drawn 0.06 off)")
+    fig.suptitle(f"{rows[needed[0]]['thickness_mm']:g} mm bar at dx = {rows[needed[0]]['spacing_mm']:g} mm")
+    fig.savefig(path, dpi=110)
+    return True
 
 
 def with_previous(rows: dict, all_cases: dict, path: Path, failed: list) -> dict:
@@ -501,8 +614,9 @@ def markdown(rows: list, verdicts: list, head: str) -> str:
     lines += [
         "| case | ramp [s] | damping | lattice [deg] | mean / max crack angle [deg] | lattice-axis fraction "
         "| bottom layer parted | dissipated / (G_I x crack area) | broken zone at the base [mm] "
-        "| its energy / (G_I x footprint) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| its energy / (G_I x footprint) | bottom layer's full fractures per particle "
+        "| contraction / free shrinkage, top / bottom layer |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in marked:
         ang = "-" if r["angle_mean_deg"] is None else f"{r['angle_mean_deg']:.1f} / {r['angle_max_deg']:.1f}"
@@ -514,9 +628,16 @@ def markdown(rows: list, verdicts: list, head: str) -> str:
         zone, ez = r.get("base_zone_mm"), r.get("base_zone_energy_over_GI")
         zone = "-" if zone is None else f"{zone:g}"
         ez = "-" if ez is None else f"{ez:.2f}"
+        broken = (
+            "-"
+            if r.get("bottom_fractures_per_particle") is None
+            else f"{r['bottom_fractures_per_particle']:.2f}"
+        )
+        slid = [r.get(k) for k in ("contraction", "contraction_bottom")]
+        slid = " / ".join("-" if v is None else f"{v:.3f}" for v in slid)
         lines.append(
             f"| {r['case']} | {ramp:g} | {r['damping']:g} | {lattice:g} | {ang} | {ax} | {parted} | {ratio} "
-            f"| {zone} | {ez} |"
+            f"| {zone} | {ez} | {broken} | {slid} |"
         )
     lines += ["", "| trend | verdict | measured |", "|---|---|---|"]
     for v in verdicts:
@@ -619,6 +740,8 @@ def main(argv=None) -> int:
     # the thickness figure of the dx = 2 mm trios (the trends' own cases, whatever else ran)
     trio = [c for t in ("bar-thickness", "disc-thickness") for c in trends(a.quick).get(t, []) if c in rows]
     study.plot([rows[c] for c in trio], out / "thickness.png")
+    if not a.quick:
+        plot_sliding(rows, trends(False)["sliding-h16-dx2"], out / "sliding.png")
     print(text)
     return report(verdicts, failed)
 

@@ -320,3 +320,99 @@ def test_report_prints_the_verdicts_and_gives_the_exit_code(capsys):
     out = capsys.readouterr()
     assert "passed: a: fine" in out.out and "FAILED: b: off by 12 %" in out.out
     assert "cases that did not run: case-x" in out.err
+
+
+def test_the_sliding_trend_asks_each_field_to_slide_more_at_each_slower_ramp():
+    needed = validate.trends(False)["sliding-h16-dx2"]
+    assert needed == (
+        validate.strength_fields("bar-h16")
+        + validate.strength_fields("bar-h16-ramp0.6")
+        + validate.strength_fields("bar-h16-ramp1.2")
+        + validate.strength_fields("bar-h16-ramp2.4")
+    )
+    # three ramps on two fields: counts (5, 5) -> (3, 2) -> (2, 2)
+    spec = {}
+    for k, (ramp, counts) in enumerate(((0.3, (5, 5)), (0.6, (3, 2)), (1.2, (2, 2)))):
+        for f, n in enumerate(counts):
+            spec[f"r{k}f{f}"] = ("bar", 16, n, {"duration": ramp})
+    r = rows(spec)
+    slid = {"r0f0": 0.07, "r1f0": 0.16, "r2f0": 0.35, "r0f1": 0.15, "r1f1": 0.29, "r2f1": 0.42}
+    for c, v in slid.items():
+        r[c]["contraction"] = v
+        r[c]["contraction_bottom"] = 0.03 if c.startswith("r0") else 0.08
+    order = ["r0f0", "r0f1", "r1f0", "r1f1", "r2f0", "r2f1"]
+    v = validate.check("sliding-h16-dx2", r, order)
+    assert v["passed"] is True, v
+    assert "[0.07, 0.16, 0.35]; [0.15, 0.29, 0.42]" in v["what"] and "[5.00, 2.50, 2.00]" in v["what"], v
+    assert "the bottom layer's [0.03, 0.03, 0.08, 0.08, 0.08, 0.08]" in v["what"], v
+    # a bottom layer that shortens more than half as much as the top fails it
+    r["r1f0"]["contraction_bottom"] = 0.081
+    assert validate.check("sliding-h16-dx2", r, order)["passed"] is False
+    r["r1f0"]["contraction_bottom"] = 0.08
+    # the second field sliding less at 1.2 than at 0.6 s fails it
+    r["r2f1"]["contraction"] = 0.28
+    assert validate.check("sliding-h16-dx2", r, order)["passed"] is False
+    r["r2f1"]["contraction"] = 0.42
+    # so does a count that grows with the ramp
+    r["r2f0"]["transverse_cracks"] = r["r2f1"]["transverse_cracks"] = 4
+    assert validate.check("sliding-h16-dx2", r, order)["passed"] is False
+    # and a row without the measure (a case from earlier results)
+    r["r2f0"]["transverse_cracks"] = r["r2f1"]["transverse_cracks"] = 2
+    r["r0f0"]["contraction"] = None
+    assert validate.check("sliding-h16-dx2", r, order)["passed"] is False
+
+
+def test_a_bar_rows_contraction_is_read_from_its_fields():
+    import numpy as np
+
+    # a bar of 2 layers on one virtual layer; the top shortens by 0.25 of its free
+    # shrinkage (-0.06 / 3)
+    x = 0.002 * np.arange(50)
+    ref = np.array([[xi, 0.0, z] for z in (-0.002, 0.0, 0.002) for xi in x])
+    boundary = ref[:, 2] < -0.001
+    shrinkage = np.where(boundary, 0.0, -0.06)
+    pos = ref.copy()
+    top = ref[:, 2] > 0.001
+    pos[top, 0] += 0.25 * (-0.02) * (ref[top, 0] - 0.03)
+    fields = {"refPos": ref, "pos": pos, "shrinkage": shrinkage, "isBoundary": boundary}
+    assert validate.bar_contraction(fields) == pytest.approx(0.25, rel=1e-12)
+    # the bottom real layer did not shorten: the virtual layer below it does not count
+    assert validate.bar_contraction(fields, layer=0) == pytest.approx(0.0, abs=1e-15)
+    # no shrinkage (a drying run read before it shrank): no measure
+    assert validate.bar_contraction(dict(fields, shrinkage=np.zeros(len(ref)))) is None
+
+
+def test_the_base_zone_counts_the_layers_broken_from_the_bottom_and_the_bottom_layers_fractures():
+    import numpy as np
+
+    # 4 layers of 10 particles at dx = 2 mm: the bottom layer broke 3 times per particle on
+    # average, the second on 6 of 10 particles, the third on 4 of 10 (above the zone)
+    z = np.repeat(0.001 + 0.002 * np.arange(4), 10)
+    ref = np.c_[np.zeros(40), np.zeros(40), z]
+    fractures = np.zeros(40, int)
+    fractures[:10] = [2, 3, 4, 3, 3, 2, 4, 3, 3, 3]
+    fractures[10:16] = 1
+    fractures[20:24] = 1
+    dissipated = np.where(np.arange(40) < 20, 1e-6, 5e-6)  # the zone's 20 particles: 2e-5 J
+    fields = {"refPos": ref, "fullFractures": fractures, "dissipated": dissipated}
+    zone = validate.base_zone(fields, 0.002, footprint_area=1e-3, g_i=0.02)
+    assert zone["base_zone_mm"] == pytest.approx(4.0)
+    assert zone["base_zone_energy_over_GI"] == pytest.approx(2e-5 / (0.02 * 1e-3))
+    assert zone["bottom_fractures_per_particle"] == pytest.approx(3.0)
+
+
+def test_the_sliding_figure_is_drawn_only_when_every_case_has_its_contraction(tmp_path):
+    spec = {}
+    needed = []
+    for ramp, name in ((0.3, "bar-h16"), (0.6, "bar-h16-ramp0.6")):
+        for case, n in zip(validate.strength_fields(name), (5, 4, 5)):
+            spec[case] = ("bar", 16, n, {"duration": ramp})
+            needed.append(case)
+    r = rows(spec)
+    for k, c in enumerate(needed):
+        r[c]["contraction"], r[c]["contraction_bottom"] = 0.1 * (1 + k), 0.03
+    assert validate.plot_sliding(r, needed, tmp_path / "sliding.png") is True
+    assert (tmp_path / "sliding.png").stat().st_size > 10_000
+    r[needed[-1]]["contraction"] = None
+    assert validate.plot_sliding(r, needed, tmp_path / "none.png") is False
+    assert not (tmp_path / "none.png").exists()
