@@ -82,7 +82,7 @@ KINDS = ("bar", "disc")
 # The loading-rate study (doc/validation.md): the bar thickness [m] whose crack count and
 # spacing are converged at the default ramp, and the slowest ramp [s] the 16 mm bar ran at.
 RATE_CONVERGED_THICKNESS = 0.008
-RATE_STUDIED_RAMP = 1.2
+RATE_STUDIED_RAMP = 2.4
 SHRINKAGE_FORMS = ("eigenstrain", "stress")  # SphShrinkageEngine.form
 
 _COMMON = {
@@ -218,8 +218,9 @@ class Setup:
             f"note: a bar thicker than {RATE_CONVERGED_THICKNESS * 1e3:g} mm may form fewer cracks at a "
             f"slower ramp: the {RATE_CONVERGED_THICKNESS * 1e3:g} mm bar's crack count is converged in "
             f"the loading rate from the {DEFAULTS['bar']['duration']:g} s ramp on, the 16 mm bar's fell "
-            f"at each doubling of the ramp up to {RATE_STUDIED_RAMP:g} s (doc/validation.md, Loading "
-            f"rate); this run's ramp is {o['duration']:g} s (--duration)"
+            f"at each doubling of the ramp up to {RATE_STUDIED_RAMP:g} s, as it slid further on its broken "
+            f"bottom layer (doc/validation.md, Loading rate); this run's ramp is {o['duration']:g} s "
+            f"(--duration)"
         )
 
 
