@@ -27,6 +27,9 @@ void SphStressEngine::postLoad() {
         throw std::invalid_argument(
             "SphStressEngine.colorMin and colorMax must be finite with colorMin <= colorMax, got " +
             std::to_string(colorMin) + " and " + std::to_string(colorMax));
+    if (wallCuts != "across" && wallCuts != "parting" && wallCuts != "never")
+        throw std::invalid_argument("SphStressEngine.wallCuts must be 'across', 'parting' or 'never', got '" +
+                                    wallCuts + "'");
     if (!(std::isfinite(maxSpeed) && maxSpeed >= 0))
         throw std::invalid_argument("SphStressEngine.maxSpeed must be >= 0 and finite, got " +
                                     std::to_string(maxSpeed));
@@ -983,8 +986,23 @@ long SphStressEngine::fractureParticle(long k) {
     const int side = hmsph::fracture_side(s.vel - meanVel, normal);
     s.joinedSide = side;
     const Vector3r joined = side * normal;
+    // Its pairs with a wall's virtual particles: cut like the others ('across'), never, or
+    // ('parting') only if every virtual neighbour lies beyond the plane.
+    bool cutWall = wallCuts == "across";
+    if (wallCuts == "parting") {
+        bool anyVirtual = false;
+        cutWall = true;
+        for (long e = first; e < last && cutWall; ++e) {
+            const Particle& q = particles_[neighbours_[e].k];
+            if (!q.state->isBoundary) continue;
+            anyVirtual = true;
+            cutWall = hmsph::severs_interaction(q.state->pos - s.pos, normal, side);
+        }
+        cutWall = cutWall && anyVirtual;
+    }
     for (long e = first; e < last; ++e) {
         const Particle& q = particles_[neighbours_[e].k];
+        if (q.state->isBoundary && !cutWall) continue;
         // a neighbour on the far side; or one that broke along the same crack and joined
         // the other side (else the two halves stay tied in the crack plane)
         const bool farSide = hmsph::severs_interaction(q.state->pos - s.pos, normal, side);
@@ -996,13 +1014,14 @@ long SphStressEngine::fractureParticle(long k) {
             cutPairs_.push_back({int(k), neighbours_[e].k});
         }
     }
-    return severedNow + cutPairsAcrossPlane(k, normal);
+    return severedNow + cutPairsAcrossPlane(k, normal, cutWall);
 }
 
 // The crack plane of particle k also cuts the pairs of its neighbours on its two sides
 // whose segment crosses the plane within crackCutRadius x spacing of it: the macro-crack
-// then separates the two sides, instead of being bridged by pairs that span it.
-long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
+// then separates the two sides, instead of being bridged by pairs that span it. Pairs of a
+// real and a virtual particle only where k's own pairs with the wall are cut (cutWall).
+long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal, bool cutWall) {
     const Particle& p = particles_[k];
     const Vector3r& x = p.state->pos;
     const Real reach = p.material->crackCutRadius * p.shape->spacing;
@@ -1015,6 +1034,7 @@ long SphStressEngine::cutPairsAcrossPlane(long k, const Vector3r& normal) {
         if (sideA == 0) continue;
         for (long b = a + 1; b < last; ++b) {
             const Particle& qb = particles_[neighbours_[b].k];
+            if (!cutWall && qa.state->isBoundary != qb.state->isBoundary) continue; // a real and a virtual
             const Vector3r xb = qb.state->pos - x;
             if (hmsph::neighbour_side(xb, normal) != -sideA) continue;
             if ((xb - xa).norm() >= qa.shape->smoothingLength + qb.shape->smoothingLength) continue; // not a pair

@@ -18,6 +18,7 @@ public:
     bool keepPairs = true;           // keep the pair list from step to step (False: collect it every step)
     bool geometryInEngine = true;    // compute the pairs' geometry here (False: leave it to Ig2 and Law2)
     bool deferPairValues = true;     // write SphGeom and SphPhys values when they are read (False: every step)
+    std::string wallCuts = "across"; // which full fractures cut pairs with a wall's virtual particles
     long nPairCollections = 0;       // steps that collected the pair list from the interactions
     long nPairsAdded = 0;            // pairs made by Ig2 that were added to the kept list
     // statistics of the last step (read-only)
@@ -72,6 +73,15 @@ public:
           "engine that reads them (SphMoistureEngine), or this engine's removal. What is read is thus the value of "
           "the last step, as if it were written at every step. False: written at every step. The results are the "
           "same bit for bit; False is slower, and is there to check that.");
+        v(&SphStressEngine::wallCuts, "wallCuts",
+          "Which full fractures cut the pairs of a real particle with the virtual particles of a wall (the base). "
+          "'across' (the default): as with real particles, those strictly beyond the crack plane, so that a crack "
+          "across the wall (a vertical crack next to the base) cuts the particle from the part of the wall beyond "
+          "it. 'parting': the wall is one rigid body, cut from the particle only by a crack with every virtual "
+          "neighbour beyond its plane (the soil parts from the wall); a crack with wall on both sides cuts none of "
+          "its pairs with the wall. 'never': a fully bonded wall, no such pair is ever cut. Pairs between real "
+          "particles are cut alike in all three; so are those of a real and a virtual particle that cross the crack "
+          "plane near the particle (crackCutRadius), under the same rule.");
         using hmsph::reg::NoSave;
         using hmsph::reg::ReadOnly;
         v(&SphStressEngine::nPairCollections, "nPairCollections",
@@ -334,7 +344,7 @@ private:
                                            const Matrix3r& rateDt, const Matrix3r& spinDt) const;
     long fractureParticles();
     long fractureParticle(long k);
-    long cutPairsAcrossPlane(long k, const Vector3r& normal);
+    long cutPairsAcrossPlane(long k, const Vector3r& normal, bool cutWall);
     void pairForces(int threads);
     void colourByField(int threads);
     void checkStability(int threads) const;

@@ -316,3 +316,71 @@ def test_an_hourglass_stretch_set_from_python_is_taken_up_by_the_next_step():
     volumes = (v1.mass / v1.rho) * (v2.mass / v2.rho)
     k = i.phys.hourglassStiffness * volumes * i.geom.kernelValue / i.geom.distance**2
     assert i.phys.force[0] == pytest.approx(k * stretch, rel=1e-3)
+
+
+def _wall_cuts_of_a_shrinking_bar(wall_cuts, steps=400):
+    """A small bar (12 x 4 x 3 particles) shrinking on its base, one step at a time. For
+    each full fracture that cut pairs of its particle with virtual particles: whether every
+    virtual neighbour lay beyond its crack plane (a parting) or not (a crack across the
+    wall). No crossing pairs are cut (crackCutRadius 0), so that a particle's cuts are its
+    own fracture's. Returns (partings, across, pairs between real particles cut)."""
+    import hmsph.runs as runs
+
+    opts = dict(
+        length=0.024,
+        width=0.008,
+        thickness=0.006,
+        spacing=0.002,
+        shrinkage=-0.05,
+        duration=0.025,
+        vtk_frames=0,
+        threads=1,
+        progress_period=1000.0,
+        out="/tmp/hmsph-wall-cuts",
+    )
+    runs.build(runs.prepare("bar", opts), progress=None)
+    for b in O.bodies:
+        b.material.crackCutRadius = 0.0
+    stress_engine().wallCuts = wall_cuts
+    virtual = {b.id for b in O.bodies if b.state.isBoundary}
+    real = [b for b in O.bodies if b.id not in virtual]
+    partings = across = real_cuts = 0
+    for _ in range(steps):
+        before = {}
+        for b in real:
+            wall = [i.id1 + i.id2 - b.id for i in O.interactions.withBody(b.id) if i.isReal]
+            before[b.id] = (b.state.fullFractures, set(b.state.severed), [q for q in wall if q in virtual])
+        O.step()
+        for b in real:
+            fractures, severed, wall = before[b.id]
+            if b.state.fullFractures == fractures:
+                continue
+            new = set(b.state.severed) - severed
+            real_cuts += len(new - virtual)
+            if not new & virtual:
+                continue
+            n, side = np.array(b.state.lastFractureNormal), b.state.joinedSide
+            offsets = [np.array(O.bodies[q].state.pos) - np.array(b.state.pos) for q in wall]
+            if all(side * o.dot(n) < -1e-9 for o in offsets):
+                partings += 1
+            else:
+                across += 1
+    return partings, across, real_cuts
+
+
+def test_the_walls_pairs_are_cut_across_cracks_at_partings_only_or_never():
+    # 'across' (the default): cracks with wall on both sides of them cut pairs with it
+    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("across")
+    assert across > 10 and real_cuts > 0
+    # 'parting': only cracks with every virtual neighbour beyond their plane do
+    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("parting")
+    assert across == 0 and partings > 0 and real_cuts > 0
+    # 'never': a fully bonded wall
+    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("never")
+    assert partings == across == 0 and real_cuts > 0
+    virtual = {b.id for b in O.bodies if b.state.isBoundary}
+    assert all(not set(b.state.severed) & virtual for b in O.bodies if b.id not in virtual)
+    e = stress_engine()
+    with pytest.raises(ValueError, match="SphStressEngine.wallCuts must be 'across', 'parting' or 'never'"):
+        e.wallCuts = "sometimes"
+    assert e.wallCuts == "never"
