@@ -49,6 +49,7 @@ sys.path.insert(0, str(ROOT / "py"))
 import numpy as np  # noqa: E402
 
 from hmsph.analysis import delamination  # noqa: E402
+from hmsph.framework import checks  # noqa: E402
 from hmsph.framework import summary as run_summary  # noqa: E402
 
 # case: (SphStressEngine.wallCuts, FracturingSphMat.viscosityAlpha or None for the default)
@@ -227,8 +228,7 @@ def plot(res: dict, path: Path):
     ax[1].set(
         xlabel="full fractures per particle", ylabel="height of the layer [mm]", title="how often it broke"
     )
-    for a in ax:
-        a.legend(fontsize=8)
+    ax[0].legend(fontsize=8), ax[1].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -237,9 +237,11 @@ def plot(res: dict, path: Path):
 def main(argv=None) -> int:
     parser = argument_parser()
     args = parser.parse_args(argv)
-    for name in ("thickness", "spacing", "duration", "threads"):
-        if not getattr(args, name) > 0:
-            parser.error(f"--{name} must be positive, got {getattr(args, name)}")
+    try:
+        for name in ("thickness", "spacing", "duration", "threads"):
+            checks.positive(f"--{name}", getattr(args, name))
+    except ValueError as e:
+        parser.error(str(e))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if not args.from_outputs:
@@ -266,24 +268,22 @@ def main(argv=None) -> int:
         )
     slower = previous_contraction(args.previous, SLOWER_CASE)
     verdicts = statements(res, slower)
-    for text, ok, measured in verdicts:
-        print(f"{'passed' if ok else 'FAILED'}: {text}: {measured}")
-    doc = {
-        "commit": run_summary.commit(ROOT),
-        "thickness_mm": args.thickness,
-        "spacing_mm": args.spacing,
-        "duration_s": args.duration,
-        "slower_case_contraction": slower,
-        "cases": res,
-        "statements": [{"statement": t, "passed": bool(ok), "measured": m} for t, ok, m in verdicts],
-    }
-    (out / "results.json").write_text(json.dumps(doc, indent=1))
+    records, passed = run_summary.statements(verdicts)
+    results = dict(
+        commit=run_summary.commit(ROOT),
+        thickness_mm=args.thickness,
+        spacing_mm=args.spacing,
+        duration_s=args.duration,
+        slower_case_contraction=slower,
+        cases=res,
+        statements=records,
+    )
+    (out / "results.json").write_text(json.dumps(results, indent=1))
     plot(res, out / "bar_base.png")
     print(f"bar_base: {out / 'results.json'}, {out / 'bar_base.png'}")
-    return 0 if all(ok for _, ok, _ in verdicts) else 1
+    return int(not passed)
 
 
-if __name__ == "__main__":
-    code = main(sys.argv[1:])
-    if code:
-        sys.exit(code)
+exit_code = main(sys.argv[1:]) if __name__ == "__main__" else 0
+if exit_code:
+    sys.exit(exit_code)

@@ -228,8 +228,7 @@ def main(argv=None) -> int:
     for folder, h in others.items():
         print(f"{folder}: " + ", ".join(f"{k} {v}" for k, v in h.items()))
     verdicts = statements(res)
-    for text, ok, measured in verdicts:
-        print(f"{'passed' if ok else 'FAILED'}: {text}: {measured}")
+    records, passed = run_summary.statements(verdicts)
     doc = {
         "commit": run_summary.commit(ROOT),
         "thickness_mm": args.thickness,
@@ -237,12 +236,12 @@ def main(argv=None) -> int:
         "bottom_strength_factor": BOTTOM_STRENGTH_FACTOR,
         "cases": res,
         "others": others,
-        "statements": [{"statement": t, "passed": bool(ok), "measured": m} for t, ok, m in verdicts],
+        "statements": records,
     }
     (out / "results.json").write_text(json.dumps(doc, indent=1))
     plot(res, out / "disc_delamination.png")
     print(f"disc_delamination: {out / 'results.json'}, {out / 'disc_delamination.png'}")
-    return 0 if all(ok for _, ok, _ in verdicts) else 1
+    return 0 if passed else 1
 
 
 if __name__ == "__main__":

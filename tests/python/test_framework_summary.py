@@ -111,3 +111,17 @@ def test_commit_names_the_checkout_and_its_changes(tmp_path):
     assert summary.commit(tmp_path) == head  # untracked files are no change
     (tmp_path / "a.txt").write_text("two\n")
     assert summary.commit(tmp_path) == head + "+changes"
+
+
+def test_statements_print_each_verdict_and_return_the_records_and_whether_all_passed():
+    import io
+
+    out = io.StringIO()
+    records, passed = summary.statements([("a holds", True, "1 < 2"), ("b holds", 0, "3 > 2")], out=out)
+    assert out.getvalue().splitlines() == ["passed: a holds: 1 < 2", "FAILED: b holds: 3 > 2"]
+    assert records == [
+        {"statement": "a holds", "passed": True, "measured": "1 < 2"},
+        {"statement": "b holds", "passed": False, "measured": "3 > 2"},
+    ]
+    assert passed is False
+    assert summary.statements([("a holds", True, "-")], out=io.StringIO())[1] is True

@@ -6,6 +6,20 @@ from yade import O, wrapper as w
 import hmsph.scene as hs
 
 
+# The options of a tiny bar of hmsph.runs: 12 x 4 x 3 real particles + 18 x 10 x 3
+# virtual; about 300 steps.
+TINY_BAR = dict(
+    length=0.024,
+    width=0.008,
+    thickness=0.006,
+    spacing=0.002,
+    shrinkage=-0.05,
+    duration=0.025,
+    vtk_frames=4,
+    progress_period=1000.0,
+)
+
+
 def elastic_material(young=1e6, poisson=0.3, density=1500.0, **kw):
     """A FracturingSphMat that never cracks in the tests that use it."""
     kw.setdefault("tensileStrength", 1e12)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from sph_cases import TINY_BAR
 from yade_command import yade_command
 from yade import O
 
@@ -16,17 +17,6 @@ from hmsph.framework import summary
 
 ROOT = Path(__file__).resolve().parents[2]
 
-# 12 x 4 x 3 real particles + 18 x 10 x 3 virtual; about 300 steps.
-TINY_BAR = dict(
-    length=0.024,
-    width=0.008,
-    thickness=0.006,
-    spacing=0.002,
-    shrinkage=-0.05,
-    duration=0.025,
-    vtk_frames=4,
-    progress_period=1000.0,
-)
 TINY_DISC = dict(
     diameter=0.012, thickness=0.004, spacing=0.002, duration=0.004, vtk_frames=2, progress_period=1000.0
 )

@@ -8,7 +8,7 @@ from yade import O, wrapper as w
 
 import hmsph.samples as smp
 import hmsph.scene as hs
-from sph_cases import block, stress_engine
+from sph_cases import TINY_BAR, block, stress_engine
 
 
 def test_shrinkage_modes_ramp_the_imposed_eigenstrain():
@@ -318,7 +318,7 @@ def test_an_hourglass_stretch_set_from_python_is_taken_up_by_the_next_step():
     assert i.phys.force[0] == pytest.approx(k * stretch, rel=1e-3)
 
 
-def _wall_cuts_of_a_shrinking_bar(wall_cuts, steps=400):
+def _wall_cuts_of_a_shrinking_bar(wall_cuts, out, steps=400):
     """A small bar (12 x 4 x 3 particles) shrinking on its base, one step at a time. For
     each full fracture that cut pairs of its particle with virtual particles: whether every
     virtual neighbour lay beyond its crack plane (a parting) or not (a crack across the
@@ -326,18 +326,7 @@ def _wall_cuts_of_a_shrinking_bar(wall_cuts, steps=400):
     own fracture's. Returns (partings, across, pairs between real particles cut)."""
     import hmsph.runs as runs
 
-    opts = dict(
-        length=0.024,
-        width=0.008,
-        thickness=0.006,
-        spacing=0.002,
-        shrinkage=-0.05,
-        duration=0.025,
-        vtk_frames=0,
-        threads=1,
-        progress_period=1000.0,
-        out="/tmp/hmsph-wall-cuts",
-    )
+    opts = dict(TINY_BAR, vtk_frames=0, threads=1, out=str(out))
     runs.build(runs.prepare("bar", opts), progress=None)
     for b in O.bodies:
         b.material.crackCutRadius = 0.0
@@ -368,15 +357,15 @@ def _wall_cuts_of_a_shrinking_bar(wall_cuts, steps=400):
     return partings, across, real_cuts
 
 
-def test_the_walls_pairs_are_cut_across_cracks_at_partings_only_or_never():
+def test_the_walls_pairs_are_cut_across_cracks_at_partings_only_or_never(tmp_path):
     # 'across' (the default): cracks with wall on both sides of them cut pairs with it
-    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("across")
+    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("across", tmp_path / "across")
     assert across > 10 and real_cuts > 0
     # 'parting': only cracks with every virtual neighbour beyond their plane do
-    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("parting")
+    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("parting", tmp_path / "parting")
     assert across == 0 and partings > 0 and real_cuts > 0
     # 'never': a fully bonded wall
-    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("never")
+    partings, across, real_cuts = _wall_cuts_of_a_shrinking_bar("never", tmp_path / "never")
     assert partings == across == 0 and real_cuts > 0
     virtual = {b.id for b in O.bodies if b.state.isBoundary}
     assert all(not set(b.state.severed) & virtual for b in O.bodies if b.id not in virtual)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -150,3 +151,14 @@ def commit(path) -> str:
     except (OSError, subprocess.CalledProcessError):
         return "unknown (not a git checkout)"
     return head + ("+changes" if dirty else "")
+
+
+def statements(verdicts, out=sys.stdout) -> tuple[list, bool]:
+    """A study script's statements: ``verdicts`` are (statement, passed, measured) triples.
+    Prints each as 'passed: ...' or 'FAILED: ...' with what was measured, and returns them
+    as a list of {statement, passed, measured} for its results.json, and whether all passed."""
+    records = []
+    for text, ok, measured in verdicts:
+        print(f"{'passed' if ok else 'FAILED'}: {text}: {measured}", file=out)
+        records.append({"statement": text, "passed": bool(ok), "measured": measured})
+    return records, all(r["passed"] for r in records)
