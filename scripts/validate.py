@@ -43,6 +43,10 @@ The trends (the name, what is asserted, and its tolerance):
   over its broken base; hmsph.analysis.delamination.contraction) at each doubling of the
   ramp, 0.3 -> 0.6 -> 1.2 -> 2.4 s, while its mean crack count does not grow, and its top shortens
   at least twice as much as its bottom layer (the slip is above the bottom layer);
+- ``sliding-h16-hold``: the same bar at the 0.3 s ramp, then held 0.9 s at its final
+  shrinkage, goes on sliding at that constant load, and then stops: its top's contraction
+  at least doubles while it holds (read from the VTK frames of the hold), it moves by at
+  most 0.005 between the last two frames, and the bar forms no new crack;
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
   and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
   dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
@@ -94,6 +98,8 @@ ANGLE_TOLERANCE_DEG = 5.0
 # lattice, spacing and base studies ran at it, before the loading-rate study made 1.2 s,
 # where doubling the ramp moves the pattern by less than 10 %, the bar's default.
 FAST_RAMP = 0.3
+HOLD_SLIDE_FACTOR = 2.0  # the 16 mm bar held at its final shrinkage slides at least this much further
+HOLD_SETTLED = 0.005  # ... and then stops: its contraction moves by at most this between the last two frames
 MIN_CLODS = 3  # a polygonal network: several clods ...
 MIN_DEGREE3_FRACTION = 0.5  # ... bounded by cracks that meet mostly at T and Y junctions
 
@@ -148,6 +154,9 @@ def cases(quick: bool) -> dict:
     # the base zone and the energy per crack area at two spacings, on a shorter bar
     c["bar-h8-L100"] = ("bar", {"thickness": 8, "length": 100})
     c["bar-h8-L100-dx1.4"] = ("bar", {"thickness": 8, "length": 100, "spacing": 1.4})
+    # the 16 mm bar at the 0.3 s ramp, then held 0.9 s at its final shrinkage: whether it
+    # goes on sliding at a constant load
+    c["bar-h16-hold0.9"] = ("bar", {"thickness": 16, "hold": 0.9})
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
     # the discs at twice their ramp (0.1 -> 0.2 s)
@@ -218,6 +227,7 @@ def trends(quick: bool) -> dict:
         + strength_fields("bar-h16-ramp0.6")
         + strength_fields("bar-h16-ramp1.2")
         + strength_fields("bar-h16-ramp2.4"),
+        "sliding-h16-hold": ["bar-h16", "bar-h16-hold0.9"],
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -292,7 +302,38 @@ def row_with_fields(case, kind, opts, folder: Path) -> dict:
         r.update(base_zone(fields, summ["sample"]["spacing_m"], d["length"] * d["width"], g))
         r["contraction"] = bar_contraction(fields)
         r["contraction_bottom"] = bar_contraction(fields, layer=0)
+        if summ["parameters"].get("hold", 0) > 0:
+            r["hold_contraction"] = hold_contraction(folder, summ["parameters"]["duration"])
     return r
+
+
+def hold_contraction(folder: Path, ramp_end: float) -> list:
+    """The top's contraction (:func:`bar_contraction`) in each VTK frame of a bar run from
+    the end of its ramp on, while it is held at its final shrinkage: [[time s, contraction]]."""
+    import xml.etree.ElementTree as ET
+
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    out = []
+    for ds in ET.parse(folder / "sph-series.pvd").getroot().iter("DataSet"):
+        t = float(ds.get("timestep"))
+        if t < ramp_end:
+            continue
+        reader = vtk.vtkXMLUnstructuredGridReader()
+        reader.SetFileName(str(folder / ds.get("file")))
+        reader.Update()
+        grid = reader.GetOutput()
+        data = grid.GetPointData()
+        pos = vtk_to_numpy(grid.GetPoints().GetData())
+        fields = {
+            "pos": pos,
+            "refPos": pos - vtk_to_numpy(data.GetArray("displacement")),
+            "shrinkage": vtk_to_numpy(data.GetArray("shrinkage")),
+            "isBoundary": vtk_to_numpy(data.GetArray("boundary")) != 0,
+        }
+        out.append([t, bar_contraction(fields)])
+    return out
 
 
 def bar_contraction(fields: dict, layer: int = -1):
@@ -476,6 +517,28 @@ def check(name: str, rows: dict, needed: list) -> dict:
             + "; ".join(_fmt(c, 2) for c in slid)
             + f" (growing with the ramp on each); the bottom layer's {_fmt(above, 2)} (each at most half the "
             f"top's); mean count {_fmt(mean_n, 2)} (not growing)"
+        )
+    elif name == "sliding-h16-hold":
+        # the bar at the end of its ramp, and the same bar held at its final shrinkage
+        ramp, held = (rows[c] for c in needed)
+        slid = [ramp["contraction"], held["contraction"]]
+        counts = [ramp["transverse_cracks"], held["transverse_cracks"]]
+        # the slide while it holds, and whether it stopped: the last two frames within HOLD_SETTLED
+        history = held.get("hold_contraction") or []
+        settled = len(history) >= 2 and abs(history[-1][1] - history[-2][1]) <= HOLD_SETTLED
+        ok = (
+            None not in slid and slid[1] >= HOLD_SLIDE_FACTOR * slid[0] and counts[0] == counts[1] and settled
+        )
+        what = (
+            f"held {held['options'].get('hold', 0):g} s at its final shrinkage after the "
+            f"{ramp['duration_s']:g} s ramp: the top's contraction {_fmt(slid[:1], 3)} -> "
+            f"{_fmt(slid[1:], 3)} (at least {HOLD_SLIDE_FACTOR:g}x), transverse cracks {counts[0]} -> "
+            f"{counts[1]} (the same); while held, at t = "
+            + ", ".join(f"{t:.2f}" for t, _ in history[:: max(1, len(history) // 6)])
+            + " s: "
+            + _fmt([c for _, c in history[:: max(1, len(history) // 6)]], 3)
+            + f", the last two frames {'within' if settled else 'not within'} {HOLD_SETTLED:g}"
+            + (" (it stopped)" if settled else " (still sliding)")
         )
     elif name == "lattice":
         a, b = (rows[c] for c in needed)

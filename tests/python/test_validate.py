@@ -362,6 +362,80 @@ def test_the_sliding_trend_asks_each_field_to_slide_more_at_each_slower_ramp():
     assert validate.check("sliding-h16-dx2", r, order)["passed"] is False
 
 
+def test_the_hold_trend_asks_the_held_bar_to_slide_at_least_twice_as_far_with_the_same_cracks():
+    assert validate.trends(False)["sliding-h16-hold"] == ["bar-h16", "bar-h16-hold0.9"]
+    assert validate.cases(False)["bar-h16-hold0.9"] == (
+        "bar",
+        {"thickness": 16, "hold": 0.9, "duration": 0.3},
+    )
+    r = rows({"ramp": ("bar", 16, 5, {"duration": 0.3}), "held": ("bar", 16, 5, {"duration": 0.3})})
+    r["held"]["options"] = {"thickness": 16, "hold": 0.9}
+    r["ramp"]["contraction"], r["held"]["contraction"] = 0.073, 0.176
+    r["held"]["hold_contraction"] = [[0.35, 0.071], [0.6, 0.099], [0.85, 0.164], [1.0, 0.177], [1.2, 0.176]]
+    v = validate.check("sliding-h16-hold", r, ["ramp", "held"])
+    assert v["passed"] is True, v
+    assert "held 0.9 s" in v["what"] and "[0.073] -> [0.176]" in v["what"] and "cracks 5 -> 5" in v["what"], v
+    assert "[0.071, 0.099, 0.164, 0.177, 0.176], the last two frames within 0.005" in v["what"], v
+    # still sliding at the end of the hold fails it
+    r["held"]["hold_contraction"][-1][1] = 0.185
+    assert validate.check("sliding-h16-hold", r, ["ramp", "held"])["passed"] is False
+    r["held"]["hold_contraction"][-1][1] = 0.176
+    # sliding less than twice as far fails it
+    r["held"]["contraction"] = 0.14
+    assert validate.check("sliding-h16-hold", r, ["ramp", "held"])["passed"] is False
+    # so does a crack formed while it holds
+    r["held"]["contraction"], r["held"]["transverse_cracks"] = 0.176, 6
+    assert validate.check("sliding-h16-hold", r, ["ramp", "held"])["passed"] is False
+    # and rows without the measures
+    r["held"]["transverse_cracks"] = 5
+    assert validate.check("sliding-h16-hold", r, ["ramp", "held"])["passed"] is True
+    r["held"]["hold_contraction"] = []
+    assert validate.check("sliding-h16-hold", r, ["ramp", "held"])["passed"] is False
+    r["held"]["hold_contraction"], r["ramp"]["contraction"] = [[1.0, 0.177], [1.2, 0.176]], None
+    assert validate.check("sliding-h16-hold", r, ["ramp", "held"])["passed"] is False
+
+
+def test_the_hold_contraction_is_read_from_the_vtk_frames_after_the_ramp(tmp_path):
+    import numpy as np
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk
+
+    # a bar of 2 real layers on a virtual one, its top shortened by c of its free shrinkage
+    x = 0.002 * np.arange(20)
+    ref = np.array([[xi, 0.0, z] for z in (-0.002, 0.0, 0.002) for xi in x])
+    boundary = ref[:, 2] < -0.001
+    series = []
+    for k, (t, c) in enumerate(((0.2, 0.5), (0.3, 0.1), (0.6, 0.2))):
+        pos = ref.copy()
+        top = ref[:, 2] > 0.001
+        pos[top, 0] += c * (-0.02) * (ref[top, 0] - 0.02)
+        grid = vtk.vtkUnstructuredGrid()
+        points = vtk.vtkPoints()
+        points.SetData(numpy_to_vtk(pos, deep=True))
+        grid.SetPoints(points)
+        for name, values in (
+            ("displacement", pos - ref),
+            ("shrinkage", np.where(boundary, 0.0, -0.06)),
+            ("boundary", boundary.astype(np.int32)),
+        ):
+            a = numpy_to_vtk(np.ascontiguousarray(values), deep=True)
+            a.SetName(name)
+            grid.GetPointData().AddArray(a)
+        w = vtk.vtkXMLUnstructuredGridWriter()
+        w.SetFileName(str(tmp_path / f"sph-{k}.vtu"))
+        w.SetInputData(grid)
+        w.Write()
+        series.append(f'<DataSet timestep="{t}" part="0" file="sph-{k}.vtu"/>')
+    (tmp_path / "sph-series.pvd").write_text(
+        '<?xml version="1.0"?><VTKFile type="Collection"><Collection>'
+        + "".join(series)
+        + "</Collection></VTKFile>"
+    )
+    h = validate.hold_contraction(tmp_path, 0.3)
+    assert [t for t, _ in h] == [0.3, 0.6]
+    assert [c for _, c in h] == pytest.approx([0.1, 0.2], rel=1e-9)
+
+
 def test_a_bar_rows_contraction_is_read_from_its_fields():
     import numpy as np
 
