@@ -37,7 +37,6 @@ measures, the statements and their verdicts, the commit) and ``bar_base.png``.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -49,7 +48,7 @@ sys.path.insert(0, str(ROOT / "py"))
 import numpy as np  # noqa: E402
 
 from hmsph.analysis import delamination  # noqa: E402
-from hmsph.framework import checks  # noqa: E402
+from hmsph.framework import checks, outputs  # noqa: E402
 from hmsph.framework import summary as run_summary  # noqa: E402
 
 # case: (SphStressEngine.wallCuts, FracturingSphMat.viscosityAlpha or None for the default)
@@ -64,13 +63,8 @@ SLOWER_CASE = "bar-h16-ramp0.6"  # the validation runner's 16 mm bar at twice th
 
 
 def argument_parser():
-    p = argparse.ArgumentParser(prog="bar_base.py", description=__doc__.split("\n")[0])
-    p.add_argument("--out", default="out/bar-base", help="output folder (default %(default)s)")
-    p.add_argument("--thickness", type=float, default=16, help="bar thickness [mm] (default %(default)g)")
-    p.add_argument("--spacing", type=float, default=2, help="particle spacing [mm] (default %(default)g)")
+    p = outputs.study_parser("bar_base.py", __doc__.split("\n")[0], "out/bar-base", "bar", threads=2)
     p.add_argument("--duration", type=float, default=0.3, help="ramp time [s] (default %(default)g)")
-    p.add_argument("--threads", type=int, default=2, help="OpenMP threads of the runs (default %(default)d)")
-    p.add_argument("--from-outputs", action="store_true", help="analyse the runs in --out, run nothing")
     p.add_argument(
         "--previous",
         default=str(PREVIOUS),
@@ -248,15 +242,12 @@ def main(argv=None) -> int:
         from hmsph.framework import threads
 
         threads.ensure(threads.requested(args.threads, default=2))
-    res = {}
+    res = outputs.study_runs(
+        "bar_base", CASES, out, args.from_outputs, lambda c, f: run_case(c, args, f), analyse, "base.json"
+    )
+    if res is None:
+        return 2
     for case in CASES:
-        folder = out / case
-        if not args.from_outputs:
-            run_case(case, args, folder)
-        if not (folder / "base.json").exists():
-            print(f"bar_base: no run in {folder} (run without --from-outputs)", file=sys.stderr)
-            return 2
-        res[case] = analyse(folder)
         layers = res[case]["layers"]
         print(
             f"{case}: {res[case]['transverse_cracks']} transverse cracks; contraction per layer "

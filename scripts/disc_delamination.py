@@ -30,7 +30,6 @@ measures for other disc runs (e.g. the validation runner's dx = 1 mm discs).
 """
 from __future__ import annotations
 
-import argparse
 import glob
 import json
 import sys
@@ -43,6 +42,7 @@ sys.path.insert(0, str(ROOT / "py"))
 import numpy as np  # noqa: E402
 
 from hmsph.analysis import delamination  # noqa: E402
+from hmsph.framework import outputs  # noqa: E402
 from hmsph.framework import summary as run_summary  # noqa: E402
 
 CASES = ("bonded", "strong-bottom")
@@ -50,13 +50,10 @@ BOTTOM_STRENGTH_FACTOR = 5.0
 
 
 def argument_parser():
-    p = argparse.ArgumentParser(prog="disc_delamination.py", description=__doc__.split("\n")[0])
-    p.add_argument("--out", default="out/disc-delamination", help="output folder (default %(default)s)")
-    p.add_argument("--thickness", type=float, default=16, help="disc thickness [mm] (default %(default)g)")
-    p.add_argument("--spacing", type=float, default=2, help="particle spacing [mm] (default %(default)g)")
-    p.add_argument("--threads", type=int, default=1, help="OpenMP threads of the runs (default %(default)d)")
+    p = outputs.study_parser(
+        "disc_delamination.py", __doc__.split("\n")[0], "out/disc-delamination", "disc", threads=1
+    )
     p.add_argument("--frames", type=int, default=10, help="VTK frames per run (default %(default)d)")
-    p.add_argument("--from-outputs", action="store_true", help="analyse the runs in --out, run nothing")
     p.add_argument(
         "--also",
         nargs="*",
@@ -215,15 +212,11 @@ def main(argv=None) -> int:
             parser.error(f"--{name} must be positive, got {getattr(args, name)}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    res = {}
-    for case in CASES:
-        folder = out / case
-        if not args.from_outputs:
-            run_case(case, args, folder)
-        if not (folder / "summary.json").exists():
-            print(f"disc_delamination: no run in {folder} (run without --from-outputs)", file=sys.stderr)
-            return 2
-        res[case] = analyse(folder)
+    res = outputs.study_runs(
+        "disc_delamination", CASES, out, args.from_outputs, lambda c, f: run_case(c, args, f), analyse
+    )
+    if res is None:
+        return 2
     others = {Path(folder).name: analyse(Path(folder))["history"] for folder in args.also}
     for folder, h in others.items():
         print(f"{folder}: " + ", ".join(f"{k} {v}" for k, v in h.items()))

@@ -75,3 +75,45 @@ def test_table_defaults_in_si(job, monkeypatch):
     monkeypatch.delenv("YADE_BATCH")
     del yade.params.table
     assert batch.table_defaults({"thickness": 0.008}, ("thickness",)) == {}
+
+
+def test_a_study_scripts_shared_options_and_its_own():
+    from hmsph.framework import outputs
+
+    p = outputs.study_parser("s.py", "A study.", "out/s", "disc", threads=1)
+    p.add_argument("--frames", type=int, default=10)
+    a = p.parse_args([])
+    assert (a.out, a.thickness, a.spacing, a.threads, a.from_outputs, a.frames) == (
+        "out/s",
+        16,
+        2,
+        1,
+        False,
+        10,
+    )
+    a = p.parse_args(["--thickness", "8", "--threads", "2", "--from-outputs", "--out", "x"])
+    assert (a.out, a.thickness, a.threads, a.from_outputs) == ("x", 8.0, 2, True)
+    assert "disc thickness [mm]" in p.format_help()
+
+
+def test_study_runs_run_and_analyse_each_case_or_name_the_folder_without_a_run(tmp_path, capsys):
+    from hmsph.framework import outputs
+
+    ran = []
+
+    def run(case, folder):
+        ran.append(case)
+        folder.mkdir(parents=True)
+        (folder / "summary.json").write_text(case)
+
+    def analyse(folder):
+        return (folder / "summary.json").read_text().upper()
+
+    res = outputs.study_runs("s", ["a", "b"], tmp_path, False, run, analyse)
+    assert res == {"a": "A", "b": "B"} and ran == ["a", "b"]
+    # from the outputs: nothing runs, the same analyses
+    assert outputs.study_runs("s", ["a", "b"], tmp_path, True, run, analyse) == res and ran == ["a", "b"]
+    # a case without a run there (no marker file): None, and a message naming its folder
+    assert outputs.study_runs("s", ["a", "c"], tmp_path, True, run, analyse) is None
+    assert f"s: no run in {tmp_path / 'c'} (run without --from-outputs)" in capsys.readouterr().err
+    assert outputs.study_runs("s", ["a"], tmp_path, True, run, analyse, marker="base.json") is None

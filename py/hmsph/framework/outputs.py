@@ -8,11 +8,13 @@ that the lines of a batch do not overwrite each other."""
 
 from __future__ import annotations
 
+import argparse
+import sys
 from pathlib import Path
 
 from hmsph.framework import batch
 
-__all__ = ["ROOT", "batch_folder", "run_folder", "make"]
+__all__ = ["ROOT", "batch_folder", "run_folder", "make", "study_parser", "study_runs"]
 
 #: Where the default folders go, relative to the working directory.
 ROOT = Path("out")
@@ -36,3 +38,35 @@ def make(folder) -> Path:
     path = Path(folder)
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+def study_parser(prog: str, description: str, out: str, kind: str, threads: int) -> argparse.ArgumentParser:
+    """The command line a study script shares with the others: ``--out`` (default ``out``),
+    ``--thickness`` and ``--spacing`` of its ``kind`` of sample [mm] (16 and 2 by default),
+    ``--threads`` of its runs and ``--from-outputs`` (analyse earlier runs, run nothing).
+    The script adds its own options to the parser it returns."""
+    p = argparse.ArgumentParser(prog=prog, description=description)
+    p.add_argument("--out", default=out, help="output folder (default %(default)s)")
+    p.add_argument("--thickness", type=float, default=16, help=f"{kind} thickness [mm] (default %(default)g)")
+    p.add_argument("--spacing", type=float, default=2, help="particle spacing [mm] (default %(default)g)")
+    p.add_argument(
+        "--threads", type=int, default=threads, help="OpenMP threads of the runs (default %(default)d)"
+    )
+    p.add_argument("--from-outputs", action="store_true", help="analyse the runs in --out, run nothing")
+    return p
+
+
+def study_runs(prog: str, cases, out: Path, from_outputs: bool, run, analyse, marker: str = "summary.json"):
+    """A study script's cases, each in its folder ``out/<case>``: ``run(case, folder)`` it
+    (unless ``from_outputs``), then ``analyse(folder)``. Returns {case: analysis}, or None,
+    with a message naming the folder, when a case has no run there (no ``marker`` file)."""
+    res = {}
+    for case in cases:
+        folder = Path(out) / case
+        if not from_outputs:
+            run(case, folder)
+        if not (folder / marker).exists():
+            print(f"{prog}: no run in {folder} (run without --from-outputs)", file=sys.stderr)
+            return None
+        res[case] = analyse(folder)
+    return res
