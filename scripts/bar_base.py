@@ -125,13 +125,12 @@ def analyse(folder: Path) -> dict:
     summary = json.loads((folder / "summary.json").read_text())
     f = dict(np.load(folder / "fields.npz"))
     real = ~np.asarray(f["isBoundary"], bool)
-    ref, pos, shrinkage = (np.asarray(f[k])[real] for k in ("refPos", "pos", "shrinkage"))
     fractures = np.asarray(f["fullFractures"])[real]
-    heights, index = delamination.layers(ref[:, 2])
+    heights, index = delamination.layers(np.asarray(f["refPos"])[real, 2])
     layers = [
         {
             "z_mm": float(1e3 * h),
-            "contraction": float(delamination.contraction(ref, pos, shrinkage, layer=k)),
+            "contraction": float(delamination.fields_contraction(f, layer=k)),
             "fractures_per_particle": float(fractures[index == k].mean()),
         }
         for k, h in enumerate(heights)

@@ -89,26 +89,14 @@ def run_case(case: str, args, folder: Path):
 
 
 def read_frame(path: str) -> dict:
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
-
-    reader = vtk.vtkXMLUnstructuredGridReader()
-    reader.SetFileName(path)
-    reader.Update()
-    grid = reader.GetOutput()
-    data = grid.GetPointData()
-
-    def field(name):
-        return vtk_to_numpy(data.GetArray(name))
-
-    real = field("boundary") == 0
-    ref = vtk_to_numpy(grid.GetPoints().GetData()) - field("displacement")
+    f = outputs.read_vtk_frame(path, ("stress", "maxDamage", "fullFractures", "shrinkage"))
+    real = ~f["isBoundary"]
     return {
-        "ref": ref[real],
-        "stress": field("stress").reshape(-1, 3, 3)[real],
-        "maxDamage": field("maxDamage")[real],
-        "fullFractures": field("fullFractures")[real],
-        "shrinkage": field("shrinkage")[real],
+        "ref": f["refPos"][real],
+        "stress": f["stress"].reshape(-1, 3, 3)[real],
+        "maxDamage": f["maxDamage"][real],
+        "fullFractures": f["fullFractures"][real],
+        "shrinkage": f["shrinkage"][real],
     }
 
 

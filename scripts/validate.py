@@ -312,26 +312,14 @@ def hold_contraction(folder: Path, ramp_end: float) -> list:
     the end of its ramp on, while it is held at its final shrinkage: [[time s, contraction]]."""
     import xml.etree.ElementTree as ET
 
-    import vtk
-    from vtk.util.numpy_support import vtk_to_numpy
+    from hmsph.framework import outputs
 
     out = []
     for ds in ET.parse(folder / "sph-series.pvd").getroot().iter("DataSet"):
         t = float(ds.get("timestep"))
         if t < ramp_end:
             continue
-        reader = vtk.vtkXMLUnstructuredGridReader()
-        reader.SetFileName(str(folder / ds.get("file")))
-        reader.Update()
-        grid = reader.GetOutput()
-        data = grid.GetPointData()
-        pos = vtk_to_numpy(grid.GetPoints().GetData())
-        fields = {
-            "pos": pos,
-            "refPos": pos - vtk_to_numpy(data.GetArray("displacement")),
-            "shrinkage": vtk_to_numpy(data.GetArray("shrinkage")),
-            "isBoundary": vtk_to_numpy(data.GetArray("boundary")) != 0,
-        }
+        fields = outputs.read_vtk_frame(folder / ds.get("file"), ("shrinkage",))
         out.append([t, bar_contraction(fields)])
     return out
 
@@ -343,14 +331,10 @@ def bar_contraction(fields: dict, layer: int = -1):
     that slid freely. None when the measure raises ValueError for these fields: a layer
     with no shrinkage imposed (a drying run read before it shrank), or fields that are
     not a bar's."""
-    import numpy as np
-
     from hmsph.analysis import delamination
 
-    real = ~np.asarray(fields["isBoundary"], bool)
-    ref, pos, shrinkage = (np.asarray(fields[k])[real] for k in ("refPos", "pos", "shrinkage"))
     try:
-        return delamination.contraction(ref, pos, shrinkage, layer=layer)
+        return delamination.fields_contraction(fields, layer=layer)
     except ValueError:
         return None
 

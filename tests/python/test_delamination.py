@@ -191,3 +191,17 @@ def test_contraction_names_what_is_wrong():
         dl.contraction(ref, ref, shrinkage, axis=2)
     with pytest.raises(ValueError, match="layer must be an index among the bar's 2 layers"):
         dl.contraction(ref, ref, shrinkage, layer=2)
+
+
+def test_fields_contraction_leaves_the_virtual_particles_out():
+    # two real layers on a virtual one that moves: only the real ones count
+    x = 0.002 * np.arange(10)
+    ref = np.array([[xi, 0.0, z] for z in (-0.002, 0.0, 0.002) for xi in x])
+    virtual = ref[:, 2] < -0.001
+    pos = ref.copy()
+    pos[virtual, 0] *= 0.5  # would read as far more than free shrinkage
+    top = ref[:, 2] > 0.001
+    pos[top, 0] -= 0.5 * 0.02 * (ref[top, 0] - x.mean())
+    fields = {"refPos": ref, "pos": pos, "shrinkage": np.where(virtual, 0.0, -0.06), "isBoundary": virtual}
+    assert dl.fields_contraction(fields) == pytest.approx(0.5, rel=1e-12)
+    assert dl.fields_contraction(fields, layer=0) == pytest.approx(0.0, abs=1e-15)

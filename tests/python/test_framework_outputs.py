@@ -117,3 +117,34 @@ def test_study_runs_run_and_analyse_each_case_or_name_the_folder_without_a_run(t
     assert outputs.study_runs("s", ["a", "c"], tmp_path, True, run, analyse) is None
     assert f"s: no run in {tmp_path / 'c'} (run without --from-outputs)" in capsys.readouterr().err
     assert outputs.study_runs("s", ["a"], tmp_path, True, run, analyse, marker="base.json") is None
+
+
+def test_a_vtk_frame_reads_with_the_names_of_the_fields(tmp_path):
+    import numpy as np
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk
+
+    from hmsph.framework import outputs
+
+    pos = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]])
+    grid = vtk.vtkUnstructuredGrid()
+    points = vtk.vtkPoints()
+    points.SetData(numpy_to_vtk(pos, deep=True))
+    grid.SetPoints(points)
+    for name, values in (
+        ("displacement", np.array([[0.1, 0.0, 0.0], [0.0, 0.2, 0.0]])),
+        ("boundary", np.array([1, 0], np.int32)),
+        ("stress", np.arange(18.0).reshape(2, 9)),
+    ):
+        a = numpy_to_vtk(values, deep=True)
+        a.SetName(name)
+        grid.GetPointData().AddArray(a)
+    w = vtk.vtkXMLUnstructuredGridWriter()
+    w.SetFileName(str(tmp_path / "f.vtu"))
+    w.SetInputData(grid)
+    w.Write()
+    f = outputs.read_vtk_frame(tmp_path / "f.vtu", ("stress",))
+    assert np.array_equal(f["pos"], pos)
+    assert np.allclose(f["refPos"], [[-0.1, 0.0, 0.0], [1.0, 1.8, 3.0]])
+    assert f["isBoundary"].tolist() == [True, False]
+    assert f["stress"].shape == (2, 9) and f["stress"][1, 8] == 17.0

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["layers", "frame_measures", "history", "contraction"]
+__all__ = ["layers", "frame_measures", "history", "contraction", "fields_contraction"]
 
 
 def layers(z: np.ndarray, tol: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
@@ -171,3 +171,12 @@ def contraction(
     u = pos[chosen, axis] - ref[chosen, axis]
     slope = np.dot(x, u - u.mean()) / np.dot(x, x)
     return float(slope / free)
+
+
+def fields_contraction(fields: dict, layer: int = -1) -> float:
+    """:func:`contraction` of a bar's layer from its particle fields, as a run's fields.npz
+    or :func:`hmsph.framework.outputs.read_vtk_frame` holds them (``refPos``, ``pos``,
+    ``shrinkage``, ``isBoundary``): the virtual particles left out."""
+    real = ~np.asarray(fields["isBoundary"], bool)
+    ref, pos, shrinkage = (np.asarray(fields[k])[real] for k in ("refPos", "pos", "shrinkage"))
+    return contraction(ref, pos, shrinkage, layer=layer)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from hmsph.framework import batch
 
-__all__ = ["ROOT", "batch_folder", "run_folder", "make", "study_parser", "study_runs"]
+__all__ = ["ROOT", "batch_folder", "run_folder", "make", "study_parser", "study_runs", "read_vtk_frame"]
 
 #: Where the default folders go, relative to the working directory.
 ROOT = Path("out")
@@ -70,3 +70,26 @@ def study_runs(prog: str, cases, out: Path, from_outputs: bool, run, analyse, ma
             return None
         res[case] = analyse(folder)
     return res
+
+
+def read_vtk_frame(path, names=()) -> dict:
+    """One frame of a run's VTK series (a ``.vtu`` of SphVtkRecorder), every particle, in
+    the names of its fields.npz: ``pos``, ``refPos`` (pos less displacement),
+    ``isBoundary``, and each point array of ``names`` as it is stored (a tensor as 9
+    columns)."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    grid = reader.GetOutput()
+    data = grid.GetPointData()
+    pos = vtk_to_numpy(grid.GetPoints().GetData())
+    out = {
+        "pos": pos,
+        "refPos": pos - vtk_to_numpy(data.GetArray("displacement")),
+        "isBoundary": vtk_to_numpy(data.GetArray("boundary")) != 0,
+    }
+    out.update({name: vtk_to_numpy(data.GetArray(name)) for name in names})
+    return out
