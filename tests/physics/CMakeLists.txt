@@ -3,6 +3,7 @@ add_executable(hmsph_physics_tests
   test_cohesive_law.cpp
   test_elasticity.cpp
   test_fracturing_particle.cpp
+  test_interface.cpp
   test_kernels.cpp
   test_material.cpp
   test_moisture.cpp

@@ -3,6 +3,7 @@ add_library(hmsph_physics STATIC
   cohesive_law.cpp
   elasticity.cpp
   fracturing_particle.cpp
+  interface.cpp
   kernels.cpp
   material.cpp
   moisture.cpp
