@@ -273,6 +273,9 @@ public:
     Real waterContent = 0.8;                        // gravimetric water content w [-]
     Real dryingArea = 0;                            // area of drying surface (not crack faces) [m^2]
     Real crackFaceArea = 0;                         // area of its crack faces (SphMoistureEngine) [m^2]
+    int wallPairs = -1;                             // its pairs with a rough wall (SphWallShearEngine; -1 not counted)
+    Vector3r wallSlip = Vector3r::Zero();           // slip on the wall after its bond broke [m]
+    Vector3r wallForce = Vector3r::Zero();          // the wall's shear force on it at the last step [N]
 
     FracturingSphState() { createIndex(); }
     HMSPH_CLASS(FracturingSphState, State,
@@ -358,6 +361,16 @@ public:
           "Area of crack face this particle exposes [m^2], set by SphMoistureEngine from the pairs cut by full "
           "fractures: 2 V_i |sum_j V_j grad_i W_ij| over its cut neighbours j, which, summed over one side of a plane "
           "cut through a lattice, is the area of the cut.",
+          hmsph::reg::ReadOnly);
+        v(&FracturingSphState::wallPairs, "wallPairs",
+          "Pairs this real particle had with the virtual particles of a rough wall (cut ones included), counted by "
+          "SphWallShearEngine the first time it saw the particle; -1 not counted yet, 0 not next to a wall.");
+        v(&FracturingSphState::wallSlip, "wallSlip",
+          "Slip of the particle on the rough wall, in the wall's plane, since its first pair with the wall was cut "
+          "(SphWallShearEngine) [m]. Its displacement from refPos less this slip is the slider's elastic stretch.");
+        v(&FracturingSphState::wallForce, "wallForce",
+          "Shear force of the rough wall on the particle at the last step, in the wall's plane (SphWallShearEngine) "
+          "[N].",
           hmsph::reg::ReadOnly);
     }
     template <class C>

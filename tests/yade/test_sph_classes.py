@@ -25,6 +25,7 @@ PLUGIN_CLASSES = [
     "SphShrinkageEngine",
     "SphTimeStepper",
     "SphVtkRecorder",
+    "SphWallShearEngine",
 ]
 BASES = {
     "SphParticle": "Sphere",
@@ -40,6 +41,7 @@ BASES = {
     "SphShrinkageEngine": "GlobalEngine",
     "SphTimeStepper": "GlobalEngine",
     "SphVtkRecorder": "GlobalEngine",
+    "SphWallShearEngine": "GlobalEngine",
 }
 
 
@@ -127,6 +129,7 @@ def test_invalid_engine_and_shape_parameters_raise():
         (w.SphShrinkageEngine, dict(mode="radial"), "mode"),
         (w.SphShrinkageEngine, dict(mode="linear", zBottom=1, zTop=0.5), "zTop"),
         (w.SphTimeStepper, dict(courant=1.5), "courant"),
+        (w.SphWallShearEngine, dict(residualShear=-1), "residualShear"),
         (w.SphTimeStepper, dict(period=0), "period"),
         (w.SphParticle, dict(spacing=-1e-3), "spacing"),
         (w.FracturingSphState, dict(strengthFactor=0.0), "strengthFactor"),

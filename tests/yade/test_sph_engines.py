@@ -373,3 +373,80 @@ def test_the_walls_pairs_are_cut_across_cracks_at_partings_only_or_never(tmp_pat
     with pytest.raises(ValueError, match="SphStressEngine.wallCuts must be 'across', 'parting' or 'never'"):
         e.wallCuts = "sometimes"
     assert e.wallCuts == "never"
+
+
+def _block_cut_from_its_base(gravity_fraction, damping, residual=1e-9):
+    """A 16 x 8 x 4 mm block of an elastic material (64 particles in two layers) on the sample base, every
+    pair of it with the base cut, held by SphWallShearEngine alone and pulled along x by
+    gravity at gravity_fraction of the sliders' strength. Returns (engine, total mass,
+    their total strength [N], real states)."""
+    dx = 0.002
+    mat = hs.material(young=1e6, poisson=0.3, density=1500.0, tensileStrength=1e12, cohesion=1e12)
+    hs.add_sample(smp.werribee_bar(length=0.016, width=0.008, thickness=0.004, spacing=dx), mat)
+    virtual = sorted(b.id for b in O.bodies if b.state.isBoundary)
+    real = [b for b in O.bodies if not b.state.isBoundary]
+    for b in real:
+        b.state.severed = virtual  # cut from the base before the first step
+    engine = w.SphWallShearEngine(residualShear=residual, label="wallShear")
+    O.engines = hs.engines(damping=damping, extra=[engine])
+    O.run(1, True)  # every real particle is within the support of the base's top layer
+    assert engine.nWallParticles == engine.nDetached == len(real) == 64
+    assert all(b.state.wallPairs > 0 for b in real)
+    mass = sum(b.state.mass for b in real)
+    strength = sum(residual * mat.cohesion * b.state.volume ** (2 / 3) for b in real)
+    next(e for e in O.engines if isinstance(e, w.NewtonIntegrator)).gravity = (
+        gravity_fraction * strength / mass,
+        0,
+        0,
+    )
+    return engine, mass, strength, [b.state for b in real]
+
+
+def test_the_wall_shear_holds_a_block_cut_from_its_base_up_to_its_strength():
+    # pulled at half the strength, the block stays: the sliders carry the pull, nothing slips
+    engine, mass, strength, states = _block_cut_from_its_base(0.5, damping=0.8)
+    O.run(3000, True)
+    held = -sum(s.wallForce[0] for s in states)
+    assert held == pytest.approx(0.5 * strength, rel=0.01)
+    assert max(abs(s.vel[0]) for s in states) < 1e-4 * math.sqrt(strength / mass * 0.004)
+    assert engine.nSliding == 0 and engine.dissipation == 0
+    assert all(s.wallSlip[0] == 0 and s.wallForce[2] == 0 for s in states)
+
+
+def test_the_wall_shear_lets_a_block_pulled_beyond_its_strength_slide_and_dissipates_strength_times_slip():
+    # pulled at twice the strength, undamped, the block slides at a = g - strength / M = g / 2
+    engine, mass, strength, states = _block_cut_from_its_base(2.0, damping=0.0)
+    g = 2.0 * strength / mass
+    O.run(200, True)  # the sliders reach their strength
+    assert engine.nSliding == len(states)
+    t0, v0 = O.time, sum(s.mass * s.vel[0] for s in states) / mass
+    x0 = sum(s.mass * s.pos[0] for s in states) / mass
+    e0 = engine.dissipation
+    O.run(2000, True)
+    t1, v1 = O.time, sum(s.mass * s.vel[0] for s in states) / mass
+    x1 = sum(s.mass * s.pos[0] for s in states) / mass
+    assert (v1 - v0) / (t1 - t0) == pytest.approx(0.5 * g, rel=0.01)
+    assert -sum(s.wallForce[0] for s in states) == pytest.approx(strength, rel=1e-9)
+    # each slider dissipates its strength times its slip; the block slid as one
+    assert engine.dissipation - e0 == pytest.approx(strength * (x1 - x0), rel=0.01)
+    assert engine.maxSlip == pytest.approx(max(s.pos[0] - s.refPos[0] for s in states), rel=0.01)
+
+
+def test_the_wall_shear_leaves_a_bonded_particle_alone_and_rejects_bad_attributes():
+    mat = hs.material()
+    hs.add_sample(smp.werribee_bar(length=0.016, width=0.008, thickness=0.004, spacing=0.002), mat)
+    engine = w.SphWallShearEngine()
+    O.engines = hs.engines(damping=0.5, extra=[engine])
+    O.run(5, True)
+    assert engine.nWallParticles == 64 and engine.nDetached == 0 and engine.dissipation == 0
+    for attr, value, rule in [
+        ("residualShear", -0.1, "must be >= 0 and finite"),
+        ("residualShear", float("nan"), "must be >= 0 and finite"),
+        ("stiffness", 0.0, "must be positive and finite"),
+    ]:
+        with pytest.raises(ValueError, match=f"SphWallShearEngine.{attr} {rule}"):
+            setattr(engine, attr, value)
+    with pytest.raises(ValueError, match="SphWallShearEngine.normal must be a finite, non-zero vector"):
+        engine.normal = (0, 0, 0)
+    engine.normal = (0, 0, 2)
+    assert tuple(engine.normal) == (0, 0, 1)
