@@ -157,6 +157,12 @@ def cases(quick: bool) -> dict:
     # the 16 mm bar at the 0.3 s ramp, then held 0.9 s at its final shrinkage: whether it
     # goes on sliding at a constant load
     c["bar-h16-hold0.9"] = ("bar", {"thickness": 16, "hold": 0.9})
+    # the 16 mm bar at dx = 2 mm whose broken base keeps a shear strength of half the soil's
+    # cohesion (SphWallShearEngine), at the ramps 0.3, 0.6 and 1.2 s
+    bar_on_fields(c, "bar-h16-wallshear0.5", {"thickness": 16, "wall-shear": 0.5})
+    for ramp in (0.6, 1.2):
+        opts = {"thickness": 16, "wall-shear": 0.5, "duration": ramp}
+        bar_on_fields(c, f"bar-h16-wallshear0.5-ramp{ramp:g}", opts)
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
     # the discs at twice their ramp (0.1 -> 0.2 s)
@@ -228,6 +234,10 @@ def trends(quick: bool) -> dict:
         + strength_fields("bar-h16-ramp1.2")
         + strength_fields("bar-h16-ramp2.4"),
         "sliding-h16-hold": ["bar-h16", "bar-h16-hold0.9"],
+        "rate-h16-dx2-wall-shear": strength_fields("bar-h16-wallshear0.5")
+        + strength_fields("bar-h16-wallshear0.5-ramp0.6"),
+        "rate-h16-dx2-wall-shear-slower": strength_fields("bar-h16-wallshear0.5-ramp0.6")
+        + strength_fields("bar-h16-wallshear0.5-ramp1.2"),
         "damping-lower": damping_fields("0.6") + damping_fields("0.3"),
         "damping-higher": damping_fields("0.6") + damping_fields("0.8"),
     }
@@ -269,6 +279,7 @@ def row(case, kind, opts, summ) -> dict:
     r["options"] = opts
     r["duration_s"] = summ["parameters"]["duration"]
     r["damping"] = summ["parameters"]["damping"]
+    r["wall_shear"] = summ["parameters"].get("wall_shear", 0.0)
     r["lattice_angle_deg"] = summ["parameters"].get("lattice_angle", 0.0)
     r["angle_mean_deg"] = m.get("transverse_angle_mean_deg")
     r["angle_max_deg"] = m.get("transverse_angle_max_deg")
@@ -452,6 +463,8 @@ def check(name: str, rows: dict, needed: list) -> dict:
         "rate-h16-dx2",
         "rate-h16-dx2-slower",
         "rate-h16-dx2-slowest",
+        "rate-h16-dx2-wall-shear",
+        "rate-h16-dx2-wall-shear-slower",
         "damping-lower",
         "damping-higher",
     ):

@@ -99,6 +99,7 @@ _COMMON = {
     "correlation_length": 0.004,  # m, correlation length of that scatter (0: per particle)
     "seed": 1,  # seed of the strength field
     "lattice_angle": 0.0,  # degrees, the particle lattice turned about the vertical
+    "wall_shear": 0.0,  # SphWallShearEngine.residualShear: the broken base's shear strength / C; 0: none
     "shrinkage_form": "eigenstrain",  # SphShrinkageEngine.form: 'eigenstrain' or 'stress'
     "crack_threshold": 0.2,  # cracked = maxDamage > threshold or fully fractured
     "drying": False,  # shrinkage from drying (SphMoistureEngine) instead of the ramp
@@ -204,7 +205,12 @@ class Setup:
             f"{m.tensile_strength/1e3:.4g} kPa, G_I {m.G_I:.4g} N/m, density "
             f"{m.density:.5g} kg/m^3 (x{o['density_scale']:g} mass scaling); {load} "
             f"over {o['duration']:g} s (+{o['hold']:g} s hold), damping {o['damping']:g}, "
-            f"dt ~{self.dt_estimate:.3e} s, ~{self.steps_estimate} steps"
+            + (
+                f"the broken base keeps a shear strength of {o['wall_shear']:g} C, "
+                if o["wall_shear"] > 0
+                else ""
+            )
+            + f"dt ~{self.dt_estimate:.3e} s, ~{self.steps_estimate} steps"
         )
 
     def rate_note(self) -> str | None:
@@ -262,6 +268,7 @@ def prepare(kind: str, opts: dict | None = None, *, draw_strength: bool = True) 
     checks.non_negative("correlation_length", o["correlation_length"], "m")
     checks.integer("seed", o["seed"], 0)
     checks.number("lattice_angle", o["lattice_angle"])
+    checks.non_negative("wall_shear", o["wall_shear"])
     if o["shrinkage_form"] not in SHRINKAGE_FORMS:
         raise ValueError(f"shrinkage_form must be one of {SHRINKAGE_FORMS}, got {o['shrinkage_form']!r}")
     if not isinstance(o["drying"], bool):
@@ -586,11 +593,15 @@ def build(setup: Setup, *, progress=say, background=False) -> Run:
     out = outputs.make(setup.out)
     recorder = w.SphVtkRecorder(fileName=str(out / "sph-"), iterPeriod=setup.vtk_every, label="sphVtk")
     runner = w.PyRunner(iterPeriod=1, label="sphRunControl")
+    extra = [recorder, runner]
+    if o["wall_shear"] > 0:
+        # last before NewtonIntegrator: it adds its forces to those of the step
+        extra.append(w.SphWallShearEngine(residualShear=float(o["wall_shear"]), label="sphWallShear"))
     O.engines = hs.engines(
         damping=o["damping"],
         shrinkage=shrink,
         courant=o["courant"],
-        extra=[recorder, runner],
+        extra=extra,
         moisture=moisture,
     )
     available = int(O.numThreads)
@@ -940,6 +951,7 @@ def _sph_details(r: Run, fields: dict) -> dict:
         "max_damage_now": float(st.maxDamage),
         "dissipated_energy_J": float(np.sum(fields["dissipated"])) if "dissipated" in fields else None,
         "bottom_layer": _bottom_layer(r, fields),
+        "wall_shear": _wall_shear(),
         "first_crack_time_s": c.first_crack_time,
         "first_full_fracture_shrinkage": c.first_full,
         "dt_last_s": float(O.dt),
@@ -974,6 +986,24 @@ def _bottom_layer(r: Run, fields: dict) -> dict:
         "particles": count,
         "fully_fractured_fraction": float(broken.mean()) if count else 0.0,
         "parted_fraction": float(parted.mean()) if count else 0.0,
+    }
+
+
+def _wall_shear() -> dict | None:
+    """SphWallShearEngine's counts at the end (None without it): the particles next to the
+    base, those detached from it (held by the slider), those slipping, the largest slip and
+    the energy the slip dissipated."""
+    O, _ = _yade()
+    e = next((e for e in O.engines if type(e).__name__ == "SphWallShearEngine"), None)
+    if e is None:
+        return None
+    return {
+        "residual_shear": float(e.residualShear),
+        "wall_particles": int(e.nWallParticles),
+        "detached": int(e.nDetached),
+        "sliding": int(e.nSliding),
+        "max_slip_m": float(e.maxSlip),
+        "dissipated_J": float(e.dissipation),
     }
 
 
@@ -1131,6 +1161,13 @@ def argument_parser(kind: str, defaults: dict | None = None) -> argparse.Argumen
         type=float,
         default=d["damping"],
         help="local damping of NewtonIntegrator (default %(default)g)",
+    )
+    a(
+        "--wall-shear",
+        type=float,
+        default=d["wall_shear"],
+        help="shear strength the base keeps for the soil that broke away from it, over the soil's cohesion "
+        "(SphWallShearEngine.residualShear; default %(default)g: none, the broken soil slides freely)",
     )
     a(
         "--density-scale",

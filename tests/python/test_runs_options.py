@@ -65,6 +65,7 @@ def test_default_disc_setup():
         ("bar", {"correlation_length": -0.001}, "correlation_length"),
         ("bar", {"seed": -1}, "seed"),
         ("bar", {"lattice_angle": float("nan")}, "lattice_angle"),
+        ("bar", {"wall_shear": -0.5}, "wall_shear"),
         ("bar", {"drying": "yes"}, "drying"),
         ("bar", {"drying_hours": 0.0}, "drying_hours"),
         ("bar", {"evaporation_flux": -1e-5}, "evaporation_flux"),

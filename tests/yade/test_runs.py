@@ -129,6 +129,24 @@ def test_tiny_bar_end_to_end(tmp_path):
     assert len(rss) > 50 and np.all(rss > 100) and np.all(rss <= summ["peak_memory_mb"] + 1)
 
 
+def test_wall_shear_option_puts_the_engine_last_before_newton_and_reports_it(tmp_path):
+    plain = runs.run("bar", dict(TINY_BAR, out=str(tmp_path / "plain"), threads=1), progress=None)
+    assert plain["sph"]["wall_shear"] is None
+    summ = runs.run(
+        "bar", dict(TINY_BAR, out=str(tmp_path / "held"), threads=1, wall_shear=0.5), progress=None
+    )
+    names = [type(e).__name__ for e in O.engines]
+    assert names[-2:] == ["SphWallShearEngine", "NewtonIntegrator"]
+    ws = summ["sph"]["wall_shear"]
+    assert summ["parameters"]["wall_shear"] == ws["residual_shear"] == 0.5
+    # the tiny bar's bottom layer breaks from the base: its broken soil is held and slips
+    assert ws["wall_particles"] >= 12 * 4 and 0 < ws["detached"] <= ws["wall_particles"]
+    assert ws["dissipated_J"] > 0 and ws["max_slip_m"] > 0
+    a = np.load(tmp_path / "plain" / "fields.npz")["pos"]
+    b = np.load(tmp_path / "held" / "fields.npz")["pos"]
+    assert np.abs(a - b).max() > 1e-7
+
+
 def test_tiny_bar_dried_from_the_top(tmp_path):
     """--drying: the water leaves through the top at the flux asked for, the top ends drier
     than the bottom, the shrinkage follows the water content, and the summary, the fields
