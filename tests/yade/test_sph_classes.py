@@ -184,26 +184,35 @@ def test_nan_or_runaway_velocity_stops_the_run_naming_iteration_and_body():
             O.step()  # in this thread: O.run's wait can miss an error of its first step
 
 
-def shrinking_bar(threads=None):
-    """A small cracking scene: a bar on a fixed base, shrinking fast."""
+def shrinking_bar(threads=None, wall_shear=None):
+    """A small cracking scene: a bar on a fixed base, shrinking fast (with the broken base
+    holding it by SphWallShearEngine(residualShear=wall_shear) if given)."""
     import hmsph.samples as smp
 
     mat = hs.material()
     hs.add_sample(smp.werribee_bar(length=0.04, width=0.008, thickness=0.006, spacing=0.002), mat)
-    O.engines = hs.engines(damping=0.6, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.04, duration=0.02))
+    extra = [] if wall_shear is None else [w.SphWallShearEngine(residualShear=wall_shear)]
+    O.engines = hs.engines(
+        damping=0.6, shrinkage=w.SphShrinkageEngine(finalShrinkage=-0.04, duration=0.02), extra=extra
+    )
     if threads:
         for e in O.engines:
             e.ompThreads = threads
 
 
-def test_save_at_mid_time_reload_and_continue_matches_an_uninterrupted_run(tmp_path):
-    shrinking_bar(threads=1)
+@pytest.mark.parametrize("wall_shear", [None, 0.5])
+def test_save_at_mid_time_reload_and_continue_matches_an_uninterrupted_run(tmp_path, wall_shear):
+    shrinking_bar(threads=1, wall_shear=wall_shear)
     O.run(200, True)
     path = str(tmp_path / "mid.xml.bz2")
     O.save(path)
     O.run(250, True)
     assert stress_engine().nCracked > 0  # the comparison covers cracked particles
     uninterrupted = snapshot()
+    slip = np.array([b.state.wallSlip for b in O.bodies])
+    if wall_shear is not None:
+        held = next(e for e in O.engines if isinstance(e, w.SphWallShearEngine))
+        assert held.nDetached > 0 and np.abs(slip).max() > 0  # and the sliders that slipped
     O.load(path)
     for e in O.engines:
         e.ompThreads = 1
@@ -215,6 +224,7 @@ def test_save_at_mid_time_reload_and_continue_matches_an_uninterrupted_run(tmp_p
             key,
             relative_difference(reloaded[key], uninterrupted[key]),
         )
+    assert np.array_equal(np.array([b.state.wallSlip for b in O.bodies]), slip)
 
 
 def test_a_pair_cut_in_a_step_carries_no_force_in_that_step():
@@ -255,11 +265,12 @@ def test_a_pair_cut_in_a_step_carries_no_force_in_that_step():
     assert len(flags[False]) > 0 and all(flags[False])
 
 
-def test_one_and_two_threads_give_the_same_cracks_and_stresses():
+@pytest.mark.parametrize("wall_shear", [None, 0.5])
+def test_one_and_two_threads_give_the_same_cracks_and_stresses(wall_shear):
     results = []
     for threads in (1, 2):
         O.reset()
-        shrinking_bar(threads=threads)
+        shrinking_bar(threads=threads, wall_shear=wall_shear)
         O.run(400, True)
         results.append(snapshot())
     one, two = results
