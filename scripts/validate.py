@@ -50,6 +50,11 @@ The trends (the name, what is asserted, and its tolerance):
 - ``spacing-h16``, ``spacing-h16-fine`` and ``spacing-h16-finest``: the 16 mm bar at dx = 2
   and 1.4 mm (the means over the strength fields 1, 2 and 3), at dx = 1.4 and 1.0 mm, and at
   dx = 1.0 and 0.8 mm (field 1): the crack count and the mean spacing differ by at most 15 %;
+- ``rate-h16-dx2-wall-shear`` and ``rate-h16-dx2-wall-shear-slower``: the 16 mm bar at
+  dx = 2 mm whose broken base keeps a shear strength of half the soil's cohesion
+  (``--wall-shear 0.5``, SphWallShearEngine), its ramp doubled from 0.3 to 0.6 s and from
+  0.6 to 1.2 s, as ``rate-h16-dx2``; ``bar-thickness-wall-shear`` the thickness trend of the
+  bars of 8, 12 and 16 mm with it at the default ramp, 1.2 s (field 1), as ``bar-thickness``;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
   damping 0.6 -> 0.3 and 0.6 -> 0.8 moves the count and the mean spacing, each the mean
   over the strength fields 1, 2 and 3, by at most 10 % (as for the rate trends).
@@ -163,6 +168,9 @@ def cases(quick: bool) -> dict:
     for ramp in (0.6, 1.2):
         opts = {"thickness": 16, "wall-shear": 0.5, "duration": ramp}
         bar_on_fields(c, f"bar-h16-wallshear0.5-ramp{ramp:g}", opts)
+    # and the thickness trend with it at the default ramp, 1.2 s (field 1)
+    for h in (8, 12):
+        c[f"bar-h{h}-wallshear0.5-ramp1.2"] = ("bar", {"thickness": h, "wall-shear": 0.5, "duration": 1.2})
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
     # the discs at twice their ramp (0.1 -> 0.2 s)
@@ -213,6 +221,7 @@ def trends(quick: bool) -> dict:
     return {
         "bar-thickness": ["bar-h8", "bar-h12", "bar-h16"],
         "bar-thickness-ramp1.2": ["bar-h8-ramp1.2", "bar-h12-ramp1.2", "bar-h16-ramp1.2"],
+        "bar-thickness-wall-shear": [f"bar-h{h}-wallshear0.5-ramp1.2" for h in (8, 12, 16)],
         "disc-thickness": DISCS,
         "disc-thickness-dx1": ["disc-h4-dx1", "disc-h8-dx1", "disc-h16-dx1"],
         "disc-rate": DISCS + [f"{c}-ramp0.2" for c in DISCS],
@@ -413,7 +422,7 @@ def _counts(n: list) -> str:
 def check(name: str, rows: dict, needed: list) -> dict:
     """The verdict of one trend: {"trend", "passed", "what"} from the rows of its cases
     (``needed``, as :func:`trends` lists them)."""
-    if name in ("bar-thickness", "bar-thickness-ramp1.2"):
+    if name in ("bar-thickness", "bar-thickness-ramp1.2", "bar-thickness-wall-shear"):
         r = sorted((rows[c] for c in needed), key=lambda x: x["thickness_mm"])
         n = [x["transverse_cracks"] for x in r]
         s = [x["transverse_spacing_mm"] for x in r]
