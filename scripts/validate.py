@@ -55,6 +55,7 @@ The trends (the name, what is asserted, and its tolerance):
   (``--wall-shear 0.5``, SphWallShearEngine), its ramp doubled from 0.3 to 0.6 s and from
   0.6 to 1.2 s, as ``rate-h16-dx2``; ``bar-thickness-wall-shear`` the thickness trend of the
   bars of 8, 12 and 16 mm with it at the default ramp, 1.2 s (field 1), as ``bar-thickness``;
+  ``disc-thickness-wall-shear`` the discs' thickness trend with it, as ``disc-thickness``;
 - ``damping-lower`` and ``damping-higher``: at the converged ramp (1.2 s) NewtonIntegrator's
   damping 0.6 -> 0.3 and 0.6 -> 0.8 moves the count and the mean spacing, each the mean
   over the strength fields 1, 2 and 3, by at most 10 % (as for the rate trends).
@@ -171,6 +172,8 @@ def cases(quick: bool) -> dict:
     # and the thickness trend with it at the default ramp, 1.2 s (field 1)
     for h in (8, 12):
         c[f"bar-h{h}-wallshear0.5-ramp1.2"] = ("bar", {"thickness": h, "wall-shear": 0.5, "duration": 1.2})
+    # the discs whose broken base keeps that shear strength
+    c.update({f"disc-h{h}-wallshear0.5": ("disc", {"thickness": h, "wall-shear": 0.5}) for h in (4, 8, 16)})
     # the discs at half the spacing (4, 8 and 16 layers)
     c.update({f"disc-h{h}-dx1": ("disc", {"thickness": h, "spacing": 1}) for h in (4, 8, 16)})
     # the discs at twice their ramp (0.1 -> 0.2 s)
@@ -224,6 +227,7 @@ def trends(quick: bool) -> dict:
         "bar-thickness-wall-shear": [f"bar-h{h}-wallshear0.5-ramp1.2" for h in (8, 12, 16)],
         "disc-thickness": DISCS,
         "disc-thickness-dx1": ["disc-h4-dx1", "disc-h8-dx1", "disc-h16-dx1"],
+        "disc-thickness-wall-shear": [f"disc-h{h}-wallshear0.5" for h in (4, 8, 16)],
         "disc-rate": DISCS + [f"{c}-ramp0.2" for c in DISCS],
         "rate": ramp_fields("0.3") + ramp_fields("0.6"),
         "rate-slower": ramp_fields("0.6") + ramp_fields("1.2"),
@@ -435,7 +439,7 @@ def check(name: str, rows: dict, needed: list) -> dict:
         what = (
             f"transverse cracks {n} (non-increasing, first > last); mean spacing {_fmt(s)} mm (last > first)"
         )
-    elif name in ("disc-thickness", "disc-thickness-dx1"):
+    elif name in ("disc-thickness", "disc-thickness-dx1", "disc-thickness-wall-shear"):
         r = sorted((rows[c] for c in needed), key=lambda x: x["thickness_mm"])
         q = [x["length_per_area_per_m"] for x in r]
         cif = [x["cif"] for x in r]
