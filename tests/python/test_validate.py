@@ -490,3 +490,49 @@ def test_the_sliding_figure_is_drawn_only_when_every_case_has_its_contraction(tm
     r[needed[-1]]["contraction"] = None
     assert validate.plot_sliding(r, needed, tmp_path / "none.png") is False
     assert not (tmp_path / "none.png").exists()
+
+
+def test_the_wall_shear_trends_run_the_16_mm_bar_and_the_thickness_trends_with_wall_shear_0_5():
+    t, c = validate.trends(False), validate.cases(False)
+    assert t["rate-h16-dx2-wall-shear"] == validate.strength_fields(
+        "bar-h16-wallshear0.5"
+    ) + validate.strength_fields("bar-h16-wallshear0.5-ramp0.6")
+    assert t["rate-h16-dx2-wall-shear-slower"][3:] == validate.strength_fields("bar-h16-wallshear0.5-ramp1.2")
+    assert c["bar-h16-wallshear0.5-seed3"] == (
+        "bar",
+        {"thickness": 16, "wall-shear": 0.5, "seed": 3, "duration": 0.3},
+    )
+    assert c["bar-h16-wallshear0.5-ramp1.2-seed2"] == (
+        "bar",
+        {"thickness": 16, "wall-shear": 0.5, "duration": 1.2, "seed": 2},
+    )
+    assert [c[n][1]["thickness"] for n in t["bar-thickness-wall-shear"]] == [8, 12, 16]
+    assert all(
+        c[n][1]["duration"] == 1.2 and c[n][1]["wall-shear"] == 0.5 for n in t["bar-thickness-wall-shear"]
+    )
+    assert c["disc-h16-wallshear0.5"] == ("disc", {"thickness": 16, "wall-shear": 0.5})
+    # the option reaches the child's command line
+    cmd = validate.command("yade", "bar", c["bar-h16-wallshear0.5"][1], Path("/tmp/x"), 1)
+    assert cmd[cmd.index("--wall-shear") + 1] == "0.5"
+    # and each trend's verdict is the one of its kind
+    spec = {f"f{k}": ("bar", 16, n, {"spacing_mm": 30.0}) for k, n in enumerate((5, 6, 5))}
+    spec.update(
+        {f"s{k}": ("bar", 16, n, {"spacing_mm": 30.0, "duration": 0.6}) for k, n in enumerate((5, 5, 5))}
+    )
+    v = validate.check("rate-h16-dx2-wall-shear", rows(spec), ["f0", "f1", "f2", "s0", "s1", "s2"])
+    assert v["passed"] is True and "(6.2 %)" in v["what"], v
+    spec.update(
+        {f"s{k}": ("bar", 16, n, {"spacing_mm": 30.0, "duration": 0.6}) for k, n in enumerate((4, 5, 5))}
+    )
+    assert (
+        validate.check("rate-h16-dx2-wall-shear", rows(spec), ["f0", "f1", "f2", "s0", "s1", "s2"])["passed"]
+        is False
+    )  # 5.33 -> 4.67: -12.5 %
+    spec = {
+        "a": ("bar", 8, 7, {"spacing_mm": 26.0}),
+        "b": ("bar", 12, 5, {"spacing_mm": 33.0}),
+        "c": ("bar", 16, 5, {"spacing_mm": 40.0}),
+    }
+    assert validate.check("bar-thickness-wall-shear", rows(spec), ["a", "b", "c"])["passed"] is True
+    spec["c"] = ("bar", 16, 7, {"spacing_mm": 40.0})  # no fewer cracks at 16 mm than at 8
+    assert validate.check("bar-thickness-wall-shear", rows(spec), ["a", "b", "c"])["passed"] is False
