@@ -220,13 +220,16 @@ class Setup:
         o = self.opts
         if self.kind != "bar" or o["drying"] or o["thickness"] <= RATE_CONVERGED_THICKNESS * (1 + 1e-9):
             return None
+        if o["wall_shear"] > 0:  # the bar no longer slides: the note's reason does not hold
+            return None
         return (
             f"note: a bar thicker than {RATE_CONVERGED_THICKNESS * 1e3:g} mm may form fewer cracks at a "
             f"slower ramp: the {RATE_CONVERGED_THICKNESS * 1e3:g} mm bar's crack count is converged in "
             f"the loading rate from the {DEFAULTS['bar']['duration']:g} s ramp on, the 16 mm bar's fell "
             f"at each doubling of the ramp up to {RATE_STUDIED_RAMP:g} s, as it slid further on its broken "
             f"bottom layer (doc/validation.md, Loading rate); this run's ramp is {o['duration']:g} s "
-            f"(--duration)"
+            f"(--duration). With --wall-shear 0.5 (the broken base keeps a shear strength of half the "
+            f"soil's cohesion) the 16 mm bar did not slide, and kept its count from the 0.6 to the 1.2 s ramp"
         )
 
 

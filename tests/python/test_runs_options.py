@@ -132,6 +132,8 @@ def test_a_bar_thicker_than_the_rate_converged_one_gets_a_note_naming_its_ramp()
     assert text.startswith("note: a bar thicker than 8 mm") and "ramp is 2 s (--duration)" in text
     assert "ramp is 1.2 s" in note("bar", thickness=0.016)
     assert "fell at each doubling of the ramp up to 2.4 s, as it slid further" in text
+    assert "With --wall-shear 0.5" in text
+    assert note("bar", thickness=0.016, wall_shear=0.5) is None  # held by the broken base: no slide
 
 
 def test_command_line_mm_to_si():
