@@ -52,12 +52,13 @@ void SphWallShearEngine::collect() {
 }
 
 void SphWallShearEngine::action() {
+    static const int stateIndex = FracturingSphState().getClassIndex();
     if (bodiesSeen_ != scene->bodies->body.size()) collect();
     long detached = 0, sliding = 0;
     Real largest = 0;
     for (int id : held_) {
         const shared_ptr<Body>& b = scene->bodies->body[id];
-        if (!b) continue;
+        if (!b || !b->state || b->state->getClassIndex() != stateIndex) continue; // erased, or given another state
         auto& s = static_cast<FracturingSphState&>(*b->state);
         int cut = 0;
         for (int other : s.severed)

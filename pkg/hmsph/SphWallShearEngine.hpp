@@ -18,9 +18,8 @@ public:
 
     HMSPH_CLASS(
         SphWallShearEngine, GlobalEngine,
-        "The shear strength a rough wall (the base: virtual SPH particles with a rigid mirror, "
-        "FracturingSphState.mirror) keeps for the soil that broke away from it, as the soil keyed into sandpaper "
-        "does. A real particle with pairs to the wall's virtual particles (FracturingSphState.wallPairs, counted "
+        "The shear strength a rough wall (the base: virtual SPH particles, FracturingSphState.isBoundary, that are not "
+        "a smooth mirror) keeps for the soil that broke away from it, as the soil keyed into sandpaper does. A real particle with pairs to the wall's virtual particles (FracturingSphState.wallPairs, counted "
         "the first time the engine sees it) is held by a slider in the wall's plane once some of those pairs are cut "
         "by full fractures: a spring of stiffness k = stiffness x G V^(1/3) between its displacement from refPos and "
         "its slip (FracturingSphState.wallSlip) whose force is capped at the strength residualShear x C x "
