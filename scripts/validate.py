@@ -96,7 +96,7 @@ study = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(study)
 
 RATE_TOLERANCE = 0.10
-PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-25-hold.json"
+PREVIOUS = ROOT / "doc" / "data" / "validate-2026-12-25-wall-shear.json"
 LATTICE_TOLERANCE = 0.15
 SPACING_TOLERANCE = 0.15  # the 16 mm bar at dx = 2 and 1.4 mm, 1.4 and 1 mm, and 1 and 0.8 mm
 ANGLE_TOLERANCE_DEG = 5.0
