@@ -169,6 +169,8 @@ def cases(quick: bool) -> dict:
     for ramp in (0.6, 1.2):
         opts = {"thickness": 16, "wall-shear": 0.5, "duration": ramp}
         bar_on_fields(c, f"bar-h16-wallshear0.5-ramp{ramp:g}", opts)
+    # and at 2.4 s on field 1 (tabulated)
+    c["bar-h16-wallshear0.5-ramp2.4"] = ("bar", {"thickness": 16, "wall-shear": 0.5, "duration": 2.4})
     # and the thickness trend with it at the default ramp, 1.2 s (field 1)
     for h in (8, 12):
         c[f"bar-h{h}-wallshear0.5-ramp1.2"] = ("bar", {"thickness": h, "wall-shear": 0.5, "duration": 1.2})
