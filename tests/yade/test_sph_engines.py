@@ -439,6 +439,13 @@ def test_the_wall_shear_leaves_a_bonded_particle_alone_and_rejects_bad_attribute
     O.engines = hs.engines(damping=0.5, extra=[engine])
     O.run(5, True)
     assert engine.nWallParticles == 64 and engine.nDetached == 0 and engine.dissipation == 0
+    # each particle counted its pairs with the base: the virtual particles within the support 2h
+    support = 2 * mat.smoothingRatio * 0.002
+    virtual = np.array([b.state.pos for b in O.bodies if b.state.isBoundary])
+    for b in O.bodies:
+        if not b.state.isBoundary:
+            within = int((np.linalg.norm(virtual - np.array(b.state.pos), axis=1) < support).sum())
+            assert b.state.wallPairs == within > 0 and tuple(b.state.wallForce) == (0, 0, 0)
     for attr, value, rule in [
         ("residualShear", -0.1, "must be >= 0 and finite"),
         ("residualShear", float("nan"), "must be >= 0 and finite"),
