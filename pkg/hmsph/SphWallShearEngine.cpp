@@ -41,9 +41,9 @@ void SphWallShearEngine::collect() {
         if (s.wallPairs < 0) {
             int count = 0;
             for (const auto& [other, I] : b->intrs)
-                if (other >= 0 && size_t(other) < wall_.size() && wall_[other] && I && I->isReal()) ++count;
+                if (isWall(other) && I && I->isReal()) ++count;
             for (int other : s.severed)
-                if (other >= 0 && size_t(other) < wall_.size() && wall_[other]) ++count;
+                if (isWall(other)) ++count;
             s.wallPairs = count;
         }
         if (s.wallPairs > 0) held_.push_back(b->id);
@@ -62,7 +62,7 @@ void SphWallShearEngine::action() {
         auto& s = static_cast<FracturingSphState&>(*b->state);
         int cut = 0;
         for (int other : s.severed)
-            if (other >= 0 && size_t(other) < wall_.size() && wall_[other]) ++cut;
+            if (isWall(other)) ++cut;
         if (cut == 0) {
             s.wallForce = Vector3r::Zero();
             continue;

@@ -19,8 +19,9 @@ public:
     HMSPH_CLASS(
         SphWallShearEngine, GlobalEngine,
         "The shear strength a rough wall (the base: virtual SPH particles, FracturingSphState.isBoundary, that are not "
-        "a smooth mirror) keeps for the soil that broke away from it, as the soil keyed into sandpaper does. A real particle with pairs to the wall's virtual particles (FracturingSphState.wallPairs, counted "
-        "the first time the engine sees it) is held by a slider in the wall's plane once some of those pairs are cut "
+        "a smooth mirror) keeps for the soil that broke away from it, as the soil keyed into sandpaper does. A real "
+        "particle with pairs to the wall's virtual particles (FracturingSphState.wallPairs, counted the first time "
+        "the engine sees it) is held by a slider in the wall's plane once some of those pairs are cut "
         "by full fractures: a spring of stiffness k = stiffness x G V^(1/3) between its displacement from refPos and "
         "its slip (FracturingSphState.wallSlip) whose force is capped at the strength residualShear x C x "
         "strengthFactor x V^(2/3) x (the fraction of its wall pairs cut), C the cohesion and G the shear modulus of "
@@ -58,6 +59,7 @@ private:
     std::vector<char> wall_; // body id -> a virtual particle of a rough wall
     std::vector<int> held_;  // ids of the real particles with wall pairs
     size_t bodiesSeen_ = 0;  // the body count when wall_ and held_ were made
+    bool isWall(int id) const { return id >= 0 && size_t(id) < wall_.size() && wall_[id]; }
     void collect();
 };
 
